@@ -27,6 +27,7 @@ class RecordingObserver : public StepsBySample<RecordingObserver, 1> {
     injection_.push_back(observer_.equivalent_injection()[0]);
   }
   const Estimate<1>& estimate() const { return observer_.estimate(); }
+  long rejected_measurements() const { return observer_.rejected_measurements(); }
   std::string_view name() const { return observer_.name(); }
   nlohmann::json params() const { return observer_.params(); }
 

@@ -14,6 +14,9 @@
 //    The sampling interval delta is a parameter of the estimator, fixed at construction.
 //  - Steps allocate nothing and are non-virtual: callers hold the concrete type (templates), or
 //    erase it once per run (bench/ holds the estimators of a run in a std::variant).
+//  - update() never uses a sample with a NaN, ±Inf or wildly out-of-range coordinate: it skips
+//    the correction and only predicts (estimators/measurement_screen.h has the policy), and
+//    rejected_measurements() counts such samples since reset().
 //  - name() is a stable identifier; params() describes the parameters as JSON.
 //  - Bad parameters throw std::invalid_argument at construction, with a message.
 
@@ -21,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "estimators/measurement_screen.h"
 #include "estimators/types.h"
 
 namespace stobench {
@@ -33,6 +37,7 @@ concept Estimator = requires(E e, const E ce, const Sample<E::kDim>& s, const Es
   e.propagate(s.u);
   { e.step(s) } -> std::same_as<const Estimate<E::kDim>&>;
   { ce.estimate() } -> std::same_as<const Estimate<E::kDim>&>;
+  { ce.rejected_measurements() } -> std::convertible_to<long>;
   { ce.name() } -> std::convertible_to<std::string_view>;
   { ce.params() } -> std::same_as<nlohmann::json>;
 };

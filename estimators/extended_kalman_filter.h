@@ -98,13 +98,21 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
       p_(kDim + j, kDim + j) = params_.initial_velocity_variance[j];
       if constexpr (kAugmentFriction) p_(2 * kDim + j, 2 * kDim + j) = params_.initial_friction_variance[j];
     }
+    screen_.clear();
     publish();
   }
 
   /// Sets the covariance (for tests of badly conditioned starts); symmetric positive definite.
   void set_covariance(const Covariance& p) { p_ = p; }
 
+  /// A rejected sample (measurement_screen.h) skips the measurement update: x⁺ = x⁻, P⁺ = P⁻, so
+  /// the covariance grows over a gap as the model's uncertainty does.
   const Estimate<kDim>& update(double t, const V& y) {
+    t_ = t;
+    if (!screen_.accepts(y)) {
+      publish();
+      return estimate_;
+    }
     // K = P⁻ Hᵀ (H P⁻ Hᵀ + R)⁻¹ with H = [I 0]: the first kDim columns of P⁻.
     const Eigen::Matrix<double, kStateDim, kDim> pht = p_.template leftCols<kDim>();
     Mat<kDim> s = p_.template topLeftCorner<kDim, kDim>();
@@ -116,7 +124,6 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     i_kh.template leftCols<kDim>() -= k;
     p_ = i_kh * p_ * i_kh.transpose() + k * params_.measurement_variance.asDiagonal() * k.transpose();
     p_ = 0.5 * (p_ + p_.transpose()).eval();
-    t_ = t;
     publish();
     return estimate_;
   }
@@ -150,6 +157,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
 
   /// x̂(t_k) from the last update (propagate does not change it).
   const Estimate<kDim>& estimate() const { return estimate_; }
+  long rejected_measurements() const { return screen_.rejected(); }
   /// The filter's state and covariance: after update the posterior at t_k, after propagate the
   /// prior at t_{k+1}.
   const State& state() const { return x_; }
@@ -210,6 +218,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   Covariance p_ = Covariance::Identity();
   Estimate<kDim> estimate_{};
   double t_ = 0.0;
+  MeasurementScreen screen_;
 };
 
 }  // namespace stobench

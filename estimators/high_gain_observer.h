@@ -62,20 +62,24 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
   void reset(const Estimate<kDim>& x0) {
     x_ = x0;
     has_step_ = false;
+    screen_.clear();
   }
 
+  /// A rejected sample (measurement_screen.h) is replaced by the estimate's own extrapolation
+  /// x̂1_k + δ x̂2_k, so that its innovation is zero to first order in δ and the step is, to that
+  /// order, the model's prediction.
   const Estimate<kDim>& update(double t, const V& y) {
+    y_ = screen_.accepts(y) ? y : (x_.q + delta_ * x_.qdot).eval();
     if (has_step_) {
       // x̂_{k+1} = (I − h A_o)⁻¹ (r_k + h L y_{k+1}), r_k from propagate.
       const double h = 0.5 * delta_;
       for (int j = 0; j < kDim; ++j) {
-        const Eigen::Vector2d x = m_inverse_[j] * (r_[j] + h * y[j] * Eigen::Vector2d(l1_[j], l2_[j]));
+        const Eigen::Vector2d x = m_inverse_[j] * (r_[j] + h * y_[j] * Eigen::Vector2d(l1_[j], l2_[j]));
         x_.q[j] = x[0];
         x_.qdot[j] = x[1];
       }
     }
     t_ = t;
-    y_ = y;
     return x_;
   }
 
@@ -92,6 +96,7 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
   }
 
   const Estimate<kDim>& estimate() const { return x_; }
+  long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return "high_gain"; }
 
   nlohmann::json params() const {
@@ -112,6 +117,7 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
   Estimate<kDim> x_{};
   double t_ = 0.0;
   V y_ = V::Zero();
+  MeasurementScreen screen_;
 };
 
 }  // namespace stobench

@@ -81,12 +81,17 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
       x_[j][0] = x0.q[j];
       x_[j][1] = x0.qdot[j];
     }
+    screen_.clear();
     publish();
   }
 
+  /// A rejected sample (measurement_screen.h) skips the measurement update: x̂ = x̂⁻. The gain
+  /// stays the steady-state one (a time-varying filter would let P grow over the gap).
   const Estimate<N>& update(double /*t*/, const V& y) {
-    // x̂ = x̂⁻ + K (y − H x̂⁻)
-    for (int j = 0; j < N; ++j) x_[j] += gain_[j] * (y[j] - x_[j][0]);
+    if (screen_.accepts(y)) {
+      // x̂ = x̂⁻ + K (y − H x̂⁻)
+      for (int j = 0; j < N; ++j) x_[j] += gain_[j] * (y[j] - x_[j][0]);
+    }
     publish();
     return estimate_;
   }
@@ -97,6 +102,7 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
   }
 
   const Estimate<N>& estimate() const { return estimate_; }
+  long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return kind(); }
   static constexpr std::string_view kind() { return kOrder == 2 ? "kalman" : "kalman_ca"; }
 
@@ -133,6 +139,7 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
   std::array<KinematicMatrix, N> posterior_{};
   std::array<Kinematic, N> x_{};
   Estimate<N> estimate_{};
+  MeasurementScreen screen_;
 };
 
 }  // namespace stobench

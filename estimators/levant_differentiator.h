@@ -35,13 +35,15 @@ class LevantDifferentiator : public StepsBySample<LevantDifferentiator<N>, N> {
   using V = Vec<N>;
 
   /// lipschitz_bound: L >= |ÿ_j| for every coordinate j.
-  LevantDifferentiator(const V& lipschitz_bound, double delta)
-      : lipschitz_bound_(checked(lipschitz_bound)), observer_(ZeroModel<N>{}, gains(lipschitz_bound_), delta) {}
+  /// options: the discretization of the super-twisting scheme (super_twisting_step.h).
+  LevantDifferentiator(const V& lipschitz_bound, double delta, SuperTwistingOptions options = {})
+      : lipschitz_bound_(checked(lipschitz_bound)), observer_(ZeroModel<N>{}, gains(lipschitz_bound_), delta, options) {}
 
   void reset(const Estimate<N>& x0) { observer_.reset(x0); }
   const Estimate<N>& update(double t, const V& y) { return observer_.update(t, y); }
   void propagate(const V& u) { observer_.propagate(u); }
   const Estimate<N>& estimate() const { return observer_.estimate(); }
+  long rejected_measurements() const { return observer_.rejected_measurements(); }
   std::string_view name() const { return "levant"; }
 
   nlohmann::json params() const {

@@ -72,15 +72,18 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
   void reset(const Estimate<kDim>& x0) {
     x_ = x0;
     prior_ = x0;
+    screen_.clear();
   }
 
+  /// A rejected sample (measurement_screen.h) is replaced by its prediction x̂1_k⁻: the innovation
+  /// is zero and x̂_k = x̂_k⁻, the model's prediction alone.
   const Estimate<kDim>& update(double t, const V& y) {
+    y_ = screen_.accepts(y) ? y : prior_.q;
     // x̂_k = x̂_k⁻ + L_d (y_k − x̂1_k⁻)
-    const V e = y - prior_.q;
+    const V e = y_ - prior_.q;
     x_.q = prior_.q + l1_.cwiseProduct(e);
     x_.qdot = prior_.qdot + l2_.cwiseProduct(e);
     t_ = t;
-    y_ = y;
     return x_;
   }
 
@@ -92,6 +95,7 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
   }
 
   const Estimate<kDim>& estimate() const { return x_; }
+  long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return "luenberger"; }
   const V& l1() const { return l1_; }
   const V& l2() const { return l2_; }
@@ -116,6 +120,7 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
   Estimate<kDim> prior_{};  ///< x̂⁻_{k+1}, the prediction for the next sample
   double t_ = 0.0;
   V y_ = V::Zero();
+  MeasurementScreen screen_;
 };
 
 }  // namespace stobench

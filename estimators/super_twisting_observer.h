@@ -74,19 +74,29 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
     increment_ = Estimate<kDim>{};
     equivalent_injection_ = V::Zero();
     stepped_ = false;
+    screen_.clear();
   }
 
+  /// A rejected sample (measurement_screen.h) is replaced by x̂1 itself: e1 = 0, so sign(e1) = 0
+  /// and the step is the model's prediction alone, x̂1 += δ x̂2, x̂2 += δ f, with no injection;
+  /// the equivalent injection holds its last value.
   const Estimate<kDim>& update(double t, const V& y) {
+    measured_ = screen_.accepts(y);
     if (options_.discretization == Discretization::kExplicitEuler) {
       // The increment computed at t_{i-1} takes x̂ to t_i.
       x_.q += increment_.q;
       x_.qdot += increment_.qdot;
     } else if (stepped_) {
-      implicit_step(t, y);
+      if (measured_) {
+        implicit_step(t, y);
+      } else {
+        predict(options_.discretization == Discretization::kSemiImplicit ? f_
+                                                                          : model_.acceleration(t_, y_, x_.qdot, u_));
+      }
     }
     stepped_ = false;
     t_ = t;
-    y_ = y;
+    y_ = measured_ ? y : x_.q;
     return x_;
   }
 
@@ -103,7 +113,7 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
         increment_.qdot[j] = d.dz2;
         injection[j] = d.injection;
       }
-      filter_injection(injection);
+      if (measured_) filter_injection(injection);
     } else {
       u_ = u;
       // The semi-implicit model term belongs to t_i; the implicit one waits for y_{i+1}.
@@ -112,6 +122,7 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   }
 
   const Estimate<kDim>& estimate() const { return x_; }
+  long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return "super_twisting"; }
   const Gains& gains() const { return gains_; }
   Discretization discretization() const { return options_.discretization; }
@@ -173,6 +184,12 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
     return next;
   }
 
+  /// The model's explicit Euler step alone, for a rejected sample of an implicit scheme.
+  void predict(const V& phi) {
+    x_.q += delta_ * x_.qdot;
+    x_.qdot += delta_ * phi;
+  }
+
   void filter_injection(const V& injection) {
     equivalent_injection_ += filter_gain_ * (injection - equivalent_injection_);
   }
@@ -188,6 +205,8 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   V u_ = V::Zero();             ///< implicit schemes: the input held over [t_i, t_{i+1})
   V equivalent_injection_ = V::Zero();
   bool stepped_ = false;  ///< propagate has run since the last update: the implicit step is due
+  bool measured_ = true;  ///< the last sample passed the screen
+  MeasurementScreen screen_;
   double t_ = 0.0;
   V y_ = V::Zero();
 };

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -164,6 +165,65 @@ TYPED_TEST(EstimatorContract, ConvergesOnThePapersExample) {
   EXPECT_LT(s[0].max_velocity_error_in_window, 5e-3);
   EXPECT_TRUE(s[0].velocity.convergence_time.has_value());
   EXPECT_TRUE(std::isfinite(s[0].velocity.peak));
+}
+
+/// The paper's samples with one sample in 100 replaced by `bad` (from 0.05 s on, so that the
+/// corrupted samples fall in the transient and after convergence alike).
+std::vector<Sample<1>> corrupted_paper_samples(double bad, long& corrupted) {
+  std::vector<Sample<1>> samples = paper_run().samples;
+  corrupted = 0;
+  for (std::size_t k = 5000; k < samples.size(); k += 100, ++corrupted) samples[k].y[0] = bad;
+  return samples;
+}
+
+TYPED_TEST(EstimatorContract, SkipsAndCountsBadSamplesAndStaysAccurate) {
+  // The policy of estimators/measurement_screen.h: NaN, ±Inf and out-of-range samples are never
+  // used, the state stays finite, the count is exact, and with 1 % of the samples lost the
+  // estimator still meets the accuracy bands of ConvergesOnThePapersExample (a lost sample is one
+  // prediction step: its error is O(δ·f+) = 1.7e-4 rad/s for the STO, far inside 5e-3).
+  const PaperExampleRun& run = paper_run();
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity(), 1e12}) {
+    long corrupted = 0;
+    const std::vector<Sample<1>> samples = corrupted_paper_samples(bad, corrupted);
+    auto e = TestFixture::make();
+    e.reset({});
+    double max_e1 = 0.0, max_e2 = 0.0;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const Estimate<1> x = e.step(samples[k]);
+      ASSERT_TRUE(std::isfinite(x.q[0]) && std::isfinite(x.qdot[0])) << "bad sample " << bad << ", step " << k;
+      if (run.t[k] >= 0.5) {
+        max_e1 = std::max(max_e1, std::abs(run.truth[k].q[0] - x.q[0]));
+        max_e2 = std::max(max_e2, std::abs(run.truth[k].qdot[0] - x.qdot[0]));
+      }
+    }
+    EXPECT_EQ(e.rejected_measurements(), corrupted) << bad;
+    EXPECT_LT(max_e1, 1e-6) << bad;
+    EXPECT_LT(max_e2, 5e-3) << bad;
+    e.reset({});
+    EXPECT_EQ(e.rejected_measurements(), 0) << "reset clears the count";
+  }
+}
+
+TYPED_TEST(EstimatorContract, ARejectedSampleIsNeverUsedWhateverItsValue) {
+  // The estimate after a rejected sample cannot depend on the corrupted value: NaN, +Inf and 1e12
+  // at the same instants give bit-identical runs.
+  long corrupted = 0;
+  std::vector<std::vector<Estimate<1>>> runs;
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e12}) {
+    const std::vector<Sample<1>> samples = corrupted_paper_samples(bad, corrupted);
+    auto e = TestFixture::make();
+    e.reset({});
+    std::vector<Estimate<1>> estimates;
+    for (std::size_t k = 0; k < 20000; ++k) estimates.push_back(e.step(samples[k]));
+    runs.push_back(estimates);
+  }
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    for (std::size_t k = 0; k < runs[0].size(); ++k) {
+      ASSERT_EQ(runs[r][k].q[0], runs[0][k].q[0]) << "step " << k;
+      ASSERT_EQ(runs[r][k].qdot[0], runs[0][k].qdot[0]) << "step " << k;
+    }
+  }
 }
 
 }  // namespace
