@@ -89,7 +89,7 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   }
 }
 
-/// "measurement": {"noise": {...}, "quantization": {...}, "delay_samples": d, "jitter": J}.
+/// "measurement": {"noise": {...}, "quantization": {...}, "delay_samples": d, "jitter": J, "faults": {...}}.
 SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   JsonObjectReader r(j, path);
   SensorOptions s;
@@ -117,6 +117,21 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   }
   s.delay_samples = static_cast<int>(r.integer("delay_samples", 0, 0, 1000000));
   s.jitter_fraction = r.non_negative_number("jitter", 0.0);
+  if (const nlohmann::json* f = r.optional("faults")) {
+    JsonObjectReader fr(*f, r.child_path("faults"));
+    s.faults.probability = fr.number("probability");
+    if (s.faults.probability < 0.0 || s.faults.probability > 1.0) {
+      throw JsonInputError(fr.child_path("probability"), "expected a probability in [0, 1], got " + describe_value(s.faults.probability));
+    }
+    const std::string kind = fr.choice("kind", {"nan", "inf", "spike"}, "nan");
+    s.faults.kind = kind == "nan" ? MeasurementFaults::Kind::kNaN
+                    : kind == "inf" ? MeasurementFaults::Kind::kInf
+                                    : MeasurementFaults::Kind::kSpike;
+    if (s.faults.kind == MeasurementFaults::Kind::kSpike) {
+      s.faults.spike_magnitude = fr.positive_number("spike_magnitude", s.faults.spike_magnitude);
+    }
+    fr.finish();
+  }
   r.finish();
   return validated_at(s, path);
 }
@@ -206,7 +221,17 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
     spec.label = e.string("label", spec.name);
     spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
     if (spec.params.is_object() && spec.params.contains("rule")) {
-      spec.params = params_by_rule(spec.name, spec.params, c.sampling, e.child_path("params"));
+      // The scheme's options are not gains: they pass through a rule unchanged.
+      nlohmann::json rule = spec.params;
+      nlohmann::json scheme = nlohmann::json::object();
+      for (const char* key : {"discretization", "injection_time_constant"}) {
+        if (rule.contains(key)) {
+          scheme[key] = rule[key];
+          rule.erase(key);
+        }
+      }
+      spec.params = params_by_rule(spec.name, rule, c.sampling, e.child_path("params"));
+      spec.params.update(scheme);
     }
     spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
     spec.initial_estimate = e.choice("initial_estimate", {"zero", "measured"}, "zero");

@@ -64,12 +64,24 @@ Vec<N> read_vec(JsonObjectReader& p, const char* key) {
   return vec_from_json<N>(p.required(key), p.child_path(key));
 }
 
+/// The optional "discretization" (super_twisting_step.h; default the paper's explicit_euler) and
+/// "injection_time_constant" of the super-twisting schemes.
+inline SuperTwistingOptions read_super_twisting_options(JsonObjectReader& p) {
+  SuperTwistingOptions o;
+  std::vector<std::string> names;
+  for (Discretization d : kAllDiscretizations) names.emplace_back(discretization_name(d));
+  o.discretization = parse_discretization(p.choice("discretization", names, names.front()));
+  o.injection_time_constant = p.positive_number("injection_time_constant", o.injection_time_constant);
+  return o;
+}
+
 template <NominalModel Model>
 AnyEstimator<Model> make_estimator_unchecked(std::string_view name, JsonObjectReader& p, const Model& model,
                                              double delta) {
   constexpr int N = Model::kDim;
   if (name == "super_twisting") {
-    return SuperTwistingObserver<Model>(model, {read_vec<N>(p, "alpha"), read_vec<N>(p, "lambda")}, delta);
+    return SuperTwistingObserver<Model>(model, {read_vec<N>(p, "alpha"), read_vec<N>(p, "lambda")}, delta,
+                                        read_super_twisting_options(p));
   }
   if (name == "luenberger") {
     return LuenbergerObserver<Model>(model, {read_vec<N>(p, "omega_n"), read_vec<N>(p, "zeta")}, delta);
@@ -93,7 +105,9 @@ AnyEstimator<Model> make_estimator_unchecked(std::string_view name, JsonObjectRe
   if (name == "kalman_ca") {
     return KalmanFilter<N, 3>({read_vec<N>(p, "noise_density"), read_vec<N>(p, "measurement_variance")}, delta);
   }
-  if (name == "levant") return LevantDifferentiator<N>(read_vec<N>(p, "lipschitz_bound"), delta);
+  if (name == "levant") {
+    return LevantDifferentiator<N>(read_vec<N>(p, "lipschitz_bound"), delta, read_super_twisting_options(p));
+  }
   require_known_estimator(name, p.path());
   throw std::logic_error("estimator_names() lists \"" + std::string(name) + "\" but make_estimator does not build it");
 }

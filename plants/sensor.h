@@ -6,7 +6,8 @@
 // the actual sampling instant t'_k = k δ + j_k, where the jitter j_k ~ U[−J δ, J δ] (j_0 = 0) is
 // unknown to the estimators, which are given t_k = k δ.
 // One 64-bit seed drives every draw, in a fixed order (jitter of the next instant, then noise of
-// each coordinate), so a run is the same on any platform.
+// each coordinate), so a run is the same on any platform. Optional link faults
+// (measurement_faults.h) then corrupt what the loop receives, from a stream of their own.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "estimators/parameter_checks.h"
 #include "estimators/types.h"
 #include "plants/encoder_quantization.h"
+#include "plants/measurement_faults.h"
 #include "plants/measurement_noise.h"
 #include "plants/random.h"
 
@@ -25,11 +27,13 @@ struct SensorOptions {
   EncoderQuantization quantization{};
   int delay_samples = 0;         ///< d >= 0
   double jitter_fraction = 0.0;  ///< J in [0, 0.5): the instants stay ordered
+  MeasurementFaults faults{};
   uint64_t seed = 1;
 
   void validate() const {
     noise.validate();
     quantization.validate();
+    faults.validate();
     require(delay_samples >= 0 && delay_samples <= 1000000,
             "sensor.delay_samples must be in [0, 1e6], got " + std::to_string(delay_samples));
     require(std::isfinite(jitter_fraction) && jitter_fraction >= 0.0 && jitter_fraction < 0.5,
@@ -41,6 +45,7 @@ struct SensorOptions {
             {"quantization", quantization.describe()},
             {"delay_samples", delay_samples},
             {"jitter_fraction", jitter_fraction},
+            {"faults", faults.describe()},
             {"seed", seed}};
   }
 };
@@ -49,7 +54,7 @@ template <int N>
 class Sensor {
  public:
   explicit Sensor(const SensorOptions& options)
-      : options_((options.validate(), options)), rng_(options.seed),
+      : options_((options.validate(), options)), rng_(options.seed), fault_rng_(~options.seed),
         delay_line_(static_cast<std::size_t>(options.delay_samples) + 1) {}
 
   /// The offset j_{k+1} of the next sampling instant from its nominal time, for interval delta.
@@ -67,7 +72,11 @@ class Sensor {
     delay_line_[static_cast<std::size_t>(count_) % slots] = y;
     const long oldest = count_ < static_cast<long>(slots) - 1 ? 0 : count_ - static_cast<long>(slots) + 1;
     ++count_;
-    return delay_line_[static_cast<std::size_t>(oldest) % slots];
+    Vec<N> received = delay_line_[static_cast<std::size_t>(oldest) % slots];
+    if (options_.faults.enabled()) {
+      for (int j = 0; j < N; ++j) received[j] = options_.faults.corrupt(received[j], fault_rng_);
+    }
+    return received;
   }
 
   const SensorOptions& options() const { return options_; }
@@ -75,6 +84,7 @@ class Sensor {
  private:
   SensorOptions options_;
   Rng rng_;
+  Rng fault_rng_;  ///< the faults' own stream, seeded with the complement of the seed
   std::vector<Vec<N>> delay_line_;
   long count_ = 0;
 };

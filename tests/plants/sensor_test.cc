@@ -111,5 +111,41 @@ TEST(Sensor, RejectsBadOptionsNamingTheParameter) {
   EXPECT_EQ(message({}), "no throw");
 }
 
+TEST(SensorFaults, CorruptAFractionPOfTheReadingsAndLeaveTheOthersAsWithoutFaults) {
+  // 2e5 readings of 2 coordinates at p = 0.01: the corrupted count is within 5 binomial standard
+  // deviations of n p, and every other reading is bit-identical to the fault-free sensor's (the
+  // faults draw from their own stream).
+  constexpr int kN = 100000;
+  constexpr double kP = 0.01;
+  const SensorOptions clean{.noise = MeasurementNoise::gaussian(1e-3), .seed = 5};
+  for (const MeasurementFaults::Kind kind :
+       {MeasurementFaults::Kind::kNaN, MeasurementFaults::Kind::kInf, MeasurementFaults::Kind::kSpike}) {
+    SensorOptions faulty = clean;
+    faulty.faults = {.probability = kP, .kind = kind, .spike_magnitude = 1e12};
+    Sensor<2> a(clean), b(faulty);
+    long corrupted = 0;
+    for (int k = 0; k < kN; ++k) {
+      const Vec<2> q(std::sin(k * 1e-3), 0.5);
+      const Vec<2> ya = a.measure(k * 1e-3, q), yb = b.measure(k * 1e-3, q);
+      for (int j = 0; j < 2; ++j) {
+        if (ya[j] == yb[j]) continue;
+        ++corrupted;
+        if (kind == MeasurementFaults::Kind::kNaN) {
+          EXPECT_TRUE(std::isnan(yb[j]));
+        } else if (kind == MeasurementFaults::Kind::kInf) {
+          EXPECT_TRUE(std::isinf(yb[j]));
+        } else {
+          EXPECT_EQ(std::abs(yb[j] - ya[j]), 1e12);
+        }
+      }
+    }
+    const double n = 2.0 * kN, sd = std::sqrt(n * kP * (1 - kP));
+    EXPECT_NEAR(static_cast<double>(corrupted), n * kP, 5 * sd) << MeasurementFaults::kind_name(kind);
+  }
+  SensorOptions bad = clean;
+  bad.faults.probability = 1.5;
+  EXPECT_THAT([&] { Sensor<1> s(bad); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("faults.probability")));
+}
+
 }  // namespace
 }  // namespace stobench
