@@ -1,10 +1,14 @@
 #include "bench/cell_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <type_traits>
 #include <variant>
 
+#include "bench/divergence.h"
 #include "bench/estimator_set.h"
 #include "bench/json_reader.h"
 #include "bench/plant_registry.h"
@@ -13,11 +17,28 @@
 namespace stobench {
 namespace {
 
+/// The outcome of a run whose estimate diverged: no metric, only the facts.
+EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, std::size_t steps, double elapsed_ns) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EstimatorOutcome out;
+  out.label = spec.label;
+  out.diverged = true;
+  for (auto [metrics, band] : {std::pair{&out.position, c.position_band}, std::pair{&out.velocity, c.velocity_band}}) {
+    *metrics = ErrorMetrics{.band = band, .min_dwell = c.min_dwell, .convergence_time = std::nullopt, .peak = kNaN,
+                            .max_after_convergence = kNaN, .rms_after_convergence = kNaN};
+  }
+  out.chattering = kNaN;
+  out.steps = static_cast<long>(steps);
+  out.ns_per_step = elapsed_ns / static_cast<double>(steps);
+  return out;
+}
+
 template <int N>
 EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
                           const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
                           double elapsed_ns) {
   const std::size_t n = samples.size();
+  if (estimate_diverged(truth, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
   std::vector<double> t(n), e1(n), e2(n);
   for (std::size_t k = 0; k < n; ++k) {
     t[k] = samples[k].t;
@@ -78,6 +99,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
             for (std::size_t k = 0; k < shared->samples.size(); ++k) estimates[k] = e.step(shared->samples[k]);
             const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
             cell.estimators.push_back(evaluate<N>(spec, c, shared->samples, shared->truth, estimates, ns));
+            cell.estimators.back().rejected_measurements = e.rejected_measurements();
           } else {
             Estimate<N> xhat0;
             if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
@@ -85,6 +107,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
             SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
             const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
             cell.estimators.push_back(evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns));
+            cell.estimators.back().rejected_measurements = e.rejected_measurements();
           }
         },
         estimator);
@@ -147,6 +170,8 @@ nlohmann::json to_json(const CellResult& cell) {
                           {"velocity", to_json(e.velocity)},
                           {"chattering", number_or_null(e.chattering)},
                           {"steps", e.steps},
+                          {"rejected_measurements", e.rejected_measurements},
+                          {"diverged", e.diverged},
                           {"ns_per_step", e.ns_per_step}});
   }
   return {{"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
@@ -170,6 +195,8 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
     o.chattering = number_or_nan(e.required("chattering"), e.child_path("chattering"));
     o.steps = e.integer("steps", 0, 0, 1L << 40);
+    o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);
+    o.diverged = e.boolean("diverged", false);
     o.ns_per_step = e.non_negative_number("ns_per_step", 0.0);
     e.finish();
     cell.estimators.push_back(o);

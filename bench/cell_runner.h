@@ -20,6 +20,11 @@ struct EstimatorOutcome {
   /// if it never converged): 1 is a smooth estimate, larger values are chattering.
   double chattering = 0.0;
   long steps = 0;
+  /// Samples the estimator rejected as NaN, ±Inf or out of range (estimators/measurement_screen.h).
+  long rejected_measurements = 0;
+  /// The estimate left every scale (bench/divergence.h): the metrics are then NaN (none), and the
+  /// tables say "diverged".
+  bool diverged = false;
   double ns_per_step = 0.0;  ///< measured wall-clock cost; not reproducible, kept out of the rows
 };
 

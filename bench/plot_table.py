@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures of a results table (stobench/table/v1), rendered from the JSON alone.
+"""Figures of a results table (stobench/table/v2), rendered from the JSON alone.
 
 Usage: plot_table.py TABLE.json [OUT_DIR]
   <study>_errors.png       with one swept parameter: median velocity and position error after
@@ -84,8 +84,8 @@ def main():
     table_path = Path(sys.argv[1])
     try:
         table = json.loads(table_path.read_text())
-        if table.get("schema") != "stobench/table/v1":
-            raise ValueError(f"expected schema stobench/table/v1, got {table.get('schema')!r}")
+        if table.get("schema") != "stobench/table/v2":
+            raise ValueError(f"expected schema stobench/table/v2, got {table.get('schema')!r}")
     except (OSError, ValueError) as e:
         sys.exit(f"plot_table: {table_path}: {e}")
     out = Path(sys.argv[2]) if len(sys.argv) == 3 else table_path.parent

@@ -65,13 +65,22 @@ nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cell
   nlohmann::json rows = nlohmann::json::array();
   for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
     for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
-      int converged = 0;
-      for (int r = 0; r < s.seed_count; ++r) converged += cell_at(index, s, g, r).estimators.at(e).velocity.convergence_time.has_value();
+      int converged = 0, diverged = 0;
+      for (int r = 0; r < s.seed_count; ++r) {
+        const EstimatorOutcome& o = cell_at(index, s, g, r).estimators.at(e);
+        converged += o.velocity.convergence_time.has_value();
+        diverged += o.diverged;
+      }
+      // The metric summaries are over the runs that did not diverge (their metrics are NaN).
       rows.push_back({{"grid_index", g},
                       {"parameters", grid_parameters(s.grid[g])},
                       {"estimator", s.estimator_labels[e]},
                       {"runs", s.seed_count},
                       {"converged_fraction", static_cast<double>(converged) / s.seed_count},
+                      {"diverged_runs", diverged},
+                      {"rejected_measurements", summary_over(s, index, g, e, [](const EstimatorOutcome& o) {
+                         return static_cast<double>(o.rejected_measurements);
+                       })},
                       {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
                       {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
                       {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
@@ -155,6 +164,8 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
     row.integer("runs", 1, 1, 1L << 40);
     const double fraction = row.number("converged_fraction");
     if (fraction < 0 || fraction > 1) throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
+    row.integer("diverged_runs", 0, 0, 1L << 40);
+    check_summary(row.required("rejected_measurements"), row.child_path("rejected_measurements"));
     check_error_summaries(row.required("velocity"), row.child_path("velocity"));
     check_error_summaries(row.required("position"), row.child_path("position"));
     check_summary(row.required("chattering"), row.child_path("chattering"));
@@ -185,9 +196,17 @@ std::string cell(const nlohmann::json& summary, const char* field, const char* f
 
 std::string table_markdown(const nlohmann::json& table) {
   std::ostringstream out;
+  // The column of rejected samples appears only in studies whose sensor had faults.
+  bool any_rejected = false;
+  for (const nlohmann::json& row : table.at("rows")) {
+    const nlohmann::json& mean = row.at("rejected_measurements").at("mean");
+    any_rejected = any_rejected || (!mean.is_null() && mean.get<double>() > 0.0);
+  }
   out << "# " << table.at("study").get<std::string>() << "\n\n";
-  out << "Medians over " << table.at("seeds").at("count") << " seed(s); e2 = velocity error, e1 = position error; "
-      << "t_conv = velocity convergence time; chattering = TV(x̂2)/TV(x2) after convergence.\n";
+  out << "Medians over " << table.at("seeds").at("count") << " seed(s), of the runs that did not diverge; "
+      << "e2 = velocity error, e1 = position error; t_conv = velocity convergence time; chattering = TV(x̂2)/TV(x2) "
+      << "after convergence" << (any_rejected ? "; rejected = samples refused as NaN, Inf or out of range" : "")
+      << ".\n";
   int current_grid = -1;
   for (const nlohmann::json& row : table.at("rows")) {
     const int g = row.at("grid_index").get<int>();
@@ -199,19 +218,31 @@ std::string table_markdown(const nlohmann::json& table) {
         for (const auto& [path, value] : row.at("parameters").items()) out << " " << path << " = " << value.dump();
         out << "\n\n";
       }
-      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | chattering |\n";
-      out << "|---|---|---|---|---|---|---|---|---|---|\n";
+      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | chattering |"
+          << (any_rejected ? " rejected |" : "") << "\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|" << (any_rejected ? "---|" : "") << "\n";
     }
     const nlohmann::json& v = row.at("velocity");
     const nlohmann::json& p = row.at("position");
-    char converged[32];
-    std::snprintf(converged, sizeof converged, "%.0f %%", 100.0 * row.at("converged_fraction").get<double>());
+    const long runs = row.at("runs").get<long>();
+    const long diverged = row.at("diverged_runs").get<long>();
+    char converged[64];
+    if (diverged == runs) {
+      std::snprintf(converged, sizeof converged, "diverged");
+    } else if (diverged > 0) {
+      std::snprintf(converged, sizeof converged, "%.0f %% (%ld of %ld diverged)",
+                    100.0 * row.at("converged_fraction").get<double>(), diverged, runs);
+    } else {
+      std::snprintf(converged, sizeof converged, "%.0f %%", 100.0 * row.at("converged_fraction").get<double>());
+    }
     out << "| " << row.at("estimator").get<std::string>() << " | " << converged << " | "
         << cell(v.at("convergence_time"), "median", "%.4g") << " | " << cell(v.at("peak"), "median", "%.3g") << " | "
         << cell(v.at("rms_after_convergence"), "median", "%.3g") << " | " << cell(v.at("max_after_convergence"), "median", "%.3g")
         << " | " << cell(p.at("peak"), "median", "%.3g") << " | " << cell(p.at("rms_after_convergence"), "median", "%.3g")
         << " | " << cell(p.at("max_after_convergence"), "median", "%.3g") << " | "
-        << cell(row.at("chattering"), "median", "%.3g") << " |\n";
+        << cell(row.at("chattering"), "median", "%.3g") << " |";
+    if (any_rejected) out << " " << cell(row.at("rejected_measurements"), "median", "%.0f") << " |";
+    out << "\n";
   }
   return out.str();
 }

@@ -13,7 +13,7 @@
 
 namespace stobench {
 
-inline constexpr const char* kTableSchema = "stobench/table/v1";
+inline constexpr const char* kTableSchema = "stobench/table/v2";
 
 /// The rows of a complete study: cells must hold every (grid point, replicate) once.
 nlohmann::json table_rows(const Scenario& scenario, const std::vector<CellResult>& cells);
