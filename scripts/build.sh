@@ -1,15 +1,31 @@
 #!/usr/bin/env bash
 # Installs what is missing, configures and builds stobench (Release, portable flags).
-# Usage: scripts/build.sh [build-dir] [extra cmake arguments...]
-# Used by demo.sh and test.sh; warnings are errors when CI=true.
+# Usage: scripts/build.sh [build-dir] [extra cmake arguments...] [-- target...]
+# Builds every target unless targets follow "--". Used by demo.sh and test.sh; warnings are
+# errors when CI=true.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${1:-$repo/build}"
 shift || true
+cmake_args=()
+targets=()
+while [ $# -gt 0 ]; do
+  if [ "$1" = "--" ]; then
+    shift
+    targets=("$@")
+    break
+  fi
+  cmake_args+=("$1")
+  shift
+done
 
 bash "$repo/scripts/install_deps.sh"
 
 werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
-cmake -S "$repo" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DSTOBENCH_WERROR="$werror" "$@" >/dev/null
-cmake --build "$build_dir" --parallel "$(nproc)"
+cmake -S "$repo" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DSTOBENCH_WERROR="$werror" "${cmake_args[@]}" >/dev/null
+if [ ${#targets[@]} -gt 0 ]; then
+  cmake --build "$build_dir" --parallel "$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build_dir" --parallel "$(nproc)"
+fi

@@ -7,12 +7,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "bench/case_spec.h"
 #include "bench/cell_runner.h"
 #include "bench/result_table.h"
 #include "bench/scenario.h"
 #include "bench/study_runner.h"
+#include "tests/support/run_command.h"
 
 namespace stobench {
 namespace {
@@ -116,6 +118,41 @@ TEST(RunFaults, AnEstimatorFedBackThatDivergesIsReportedAndTheRunFinishes) {
   ASSERT_EQ(cell.estimators.size(), 1u);
   EXPECT_TRUE(cell.estimators[0].diverged);
   EXPECT_FALSE(cell.estimators[0].velocity.convergence_time.has_value());
+}
+
+TEST(RunFaults, AFullDiskIsAClearErrorKeepsTheFinishedCellsAndTheRerunResumes) {
+  // The disk fills up while the study runs: the shell limits the size of any file stobench writes
+  // to 4 KiB (ulimit -f, with SIGXFSZ ignored so a write past it fails with EFBIG, as on a full
+  // disk). Every cell file (about 1 KiB) is written, the table (about 10 KiB) is not: the error
+  // says so, no partial table is left, and a rerun with room resumes the 8 cells to the table.
+  nlohmann::json j = pendulum_study("full_disk");
+  j["sweep"] = {{"sampling.delta", {1e-4, 2e-4}}};
+  j["seeds"] = {{"base", 1}, {"count", 4}};
+  j["estimators"] = nlohmann::json::parse(R"([{"name": "super_twisting", "params": {"alpha": 20, "lambda": 17}}])");
+  const fs::path base = fs::temp_directory_path() / ("stobench_test_full_disk_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string scenario_path = (base / "s.json").string();
+  std::ofstream(scenario_path) << j.dump();
+  const std::string command = std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) +
+                              " --out " + testing::shell_quote(base.string()) + " --quiet --threads 1";
+  const testing::CommandResult full = testing::run_command("trap '' XFSZ; ulimit -f 4; " + command);
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(full.output.find("disk full?"), std::string::npos) << full.output;
+  const fs::path study = base / "full_disk";
+  EXPECT_FALSE(fs::exists(study / "table.json"));
+  int cells = 0, leftovers = 0;
+  for (const auto& entry : fs::directory_iterator(study / "cells")) {
+    ++cells;
+    leftovers += entry.path().string().find(".tmp.") != std::string::npos;
+  }
+  EXPECT_EQ(cells, 8);
+  EXPECT_EQ(leftovers, 0) << "a temporary file was left behind";
+  const testing::CommandResult resumed = testing::run_command(command);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("8 resumed from disk, 0 run"), std::string::npos) << resumed.output;
+  EXPECT_TRUE(fs::exists(study / "table.json"));
+  fs::remove_all(base);
 }
 
 }  // namespace
