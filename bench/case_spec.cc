@@ -58,6 +58,12 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   const double delta = sampling.delta;
   JsonObjectReader r(j, path);
   const std::string rule = r.choice("rule", {"default", "condition5"}, "");
+  // The observer's discrete form is a choice, not knowledge: it passes through either rule (and
+  // make_estimator checks it).
+  nlohmann::json choices = nlohmann::json::object();
+  if (name == "super_twisting") {
+    if (const nlohmann::json* d = r.optional("discretization")) choices["discretization"] = *d;
+  }
   if (rule == "condition5") {
     // The super-twisting gains of condition (5) from f+ and q (gain_design.h), α = 3 f+.
     if (name != "super_twisting") throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
@@ -67,7 +73,8 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
     r.finish();
     try {
       const SuperTwistingGains g = design_gains_condition5(f_plus, q, safety);
-      return {{"alpha", g.alpha}, {"lambda", g.lambda}};
+      choices.update({{"alpha", g.alpha}, {"lambda", g.lambda}});
+      return choices;
     } catch (const std::invalid_argument& e) {
       throw JsonInputError(path, e.what());
     }
@@ -83,7 +90,8 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   r.finish();
   require_known_estimator(name, path.substr(0, path.rfind('.')) + ".name");
   try {
-    return tuned_params(name, k);
+    choices.update(tuned_params(name, k));
+    return choices;
   } catch (const std::invalid_argument& e) {
     throw JsonInputError(path, e.what());
   }

@@ -47,7 +47,7 @@ void require_known_estimator(std::string_view name, const std::string& path) {
 }
 
 std::vector<std::pair<std::string, std::string>> estimator_catalogue() {
-  return {{"super_twisting", "the paper's super-twisting observer, eq. (3)-(4) in form (9) or implicit; alpha, lambda"},
+  return {{"super_twisting", "the paper's super-twisting observer, eq. (3)-(4); alpha, lambda, discretization (explicit_euler = form (9), semi_implicit, implicit)"},
           {"luenberger", "Luenberger observer on the nominal model, poles matched exactly in discrete time; omega_n, zeta"},
           {"high_gain", "Khalil's high-gain observer, bilinear discretization; a1, a2, epsilon"},
           {"ekf", "extended Kalman filter on the nominal model (Joseph form, autodiff Jacobian)"},

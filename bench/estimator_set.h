@@ -7,6 +7,8 @@
 // JSON parameters, per name (a vector parameter is a number, applied to every coordinate, or an
 // array of n numbers); errors name the JSON path, e.g. "scenario.estimators[2].params.zeta":
 //   super_twisting  alpha, lambda                       (eq. (4), (9))
+//                   discretization (optional): explicit_euler (the paper's (9), default),
+//                   semi_implicit or implicit (estimators/super_twisting_step.h)
 //   luenberger      omega_n, zeta                       (designed error poles)
 //   high_gain       a1, a2, epsilon
 //   ekf             measurement_variance, acceleration_density, initial_position_variance,
@@ -59,6 +61,13 @@ void require_known_estimator(std::string_view name, const std::string& path);
 
 namespace detail {
 
+/// The names of kAllDiscretizations, for the JSON reader's choice.
+inline std::vector<std::string> discretization_list() {
+  std::vector<std::string> names;
+  for (Discretization d : kAllDiscretizations) names.emplace_back(discretization_name(d));
+  return names;
+}
+
 template <int N>
 Vec<N> read_vec(JsonObjectReader& p, const char* key) {
   return vec_from_json<N>(p.required(key), p.child_path(key));
@@ -69,7 +78,9 @@ AnyEstimator<Model> make_estimator_unchecked(std::string_view name, JsonObjectRe
                                              double delta) {
   constexpr int N = Model::kDim;
   if (name == "super_twisting") {
-    return SuperTwistingObserver<Model>(model, {read_vec<N>(p, "alpha"), read_vec<N>(p, "lambda")}, delta);
+    SuperTwistingOptions options;
+    options.discretization = parse_discretization(p.choice("discretization", discretization_list(), "explicit_euler"));
+    return SuperTwistingObserver<Model>(model, {read_vec<N>(p, "alpha"), read_vec<N>(p, "lambda")}, delta, options);
   }
   if (name == "luenberger") {
     return LuenbergerObserver<Model>(model, {read_vec<N>(p, "omega_n"), read_vec<N>(p, "zeta")}, delta);

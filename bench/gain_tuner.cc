@@ -55,16 +55,6 @@ std::optional<double> cell_objective(const EstimatorOutcome& e, const TuneObject
   return value + o.time_weight * *m.convergence_time;
 }
 
-std::size_t estimator_index(const Scenario& s, const std::string& label) {
-  const auto it = std::find(s.estimator_labels.begin(), s.estimator_labels.end(), label);
-  if (it == s.estimator_labels.end()) {
-    std::string message = "scenario \"" + s.name + "\" has no estimator labelled \"" + label + "\"";
-    if (auto near = closest_match(label, s.estimator_labels)) message += " (did you mean \"" + *near + "\"?)";
-    throw std::invalid_argument(message);
-  }
-  return static_cast<std::size_t>(it - s.estimator_labels.begin());
-}
-
 /// Runs fn(i) for i < count on `threads` threads (0: every hardware thread); rethrows the first
 /// exception.
 template <class Fn>
@@ -124,6 +114,33 @@ std::vector<std::pair<std::string, std::string>> tune_metric_catalogue() {
           {"chattering", "total variation of the velocity estimate over the truth's, after convergence"}};
 }
 
+std::size_t estimator_index(const Scenario& s, const std::string& label) {
+  const auto it = std::find(s.estimator_labels.begin(), s.estimator_labels.end(), label);
+  if (it == s.estimator_labels.end()) {
+    std::string message = "scenario \"" + s.name + "\" has no estimator labelled \"" + label + "\"";
+    if (auto near = closest_match(label, s.estimator_labels)) message += " (did you mean \"" + *near + "\"?)";
+    throw std::invalid_argument(message);
+  }
+  return static_cast<std::size_t>(it - s.estimator_labels.begin());
+}
+
+std::vector<std::string> natural_tuning_params(std::string_view name) {
+  // Each list sets what the estimator's error dynamics depend on, once (docs/gain_tuning.md).
+  if (name == "super_twisting") return {"alpha", "lambda"};  // eq. (4); the discretization is a choice, not a number
+  // The registry derives λ = 1.5 √L and α = 1.1 L from L (Levant 1998): L is its one parameter.
+  if (name == "levant") return {"lipschitz_bound"};
+  if (name == "luenberger") return {"omega_n", "zeta"};
+  // The error poles are the roots of ε² s² + a1 ε s + a2: only a1/ε and a2/ε² matter, a2 stays 1.
+  if (name == "high_gain") return {"a1", "epsilon"};
+  // The covariance P0 is fixed (the initial uncertainty is known), so q and r both shape the gain.
+  if (name == "ekf") return {"acceleration_density", "measurement_variance"};
+  if (name == "ekf_friction") return {"acceleration_density", "measurement_variance", "friction_walk_density"};
+  // The steady-state gain depends on q/r alone: r stays the sensor's variance.
+  if (name == "kalman" || name == "kalman_ca") return {"noise_density"};
+  throw std::invalid_argument("natural_tuning_params: no natural parameters for estimator \"" + std::string(name) +
+                              "\"; name them with --params");
+}
+
 Evaluation evaluate_params(const Scenario& scenario, const std::string& label, const nlohmann::json& params,
                            const std::vector<std::uint64_t>& seeds, const TuneObjective& objective, int threads) {
   check_objective(objective);
@@ -160,31 +177,41 @@ Evaluation evaluate_params(const Scenario& scenario, const std::string& label, c
 TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
   const auto start_clock = std::chrono::steady_clock::now();
   check_objective(options.objective);
-  if (options.params.empty()) throw std::invalid_argument("--params: name at least one parameter to tune");
   if (options.train_seeds < 1) throw std::invalid_argument("--train-seeds = " + std::to_string(options.train_seeds) + "; expected >= 1");
   if (options.test_seeds < 1) throw std::invalid_argument("--test-seeds = " + std::to_string(options.test_seeds) + "; expected >= 1");
   const std::size_t index = estimator_index(scenario, options.estimator);
-  for (const std::string& key : options.params) {
-    const std::string tuned_path = "estimators[" + std::to_string(index) + "].params." + key;
-    for (const auto& [path, value] : scenario.grid.front().overrides) {
-      if (path == tuned_path) {
-        throw std::invalid_argument("the scenario sweeps " + path + ", which --params " + key +
-                                    " would tune; tune it or sweep it, not both");
-      }
+  const nlohmann::json& entry = scenario.grid.front().scenario["estimators"][index];
+  TuneResult result;
+  result.keys = options.params.empty() ? natural_tuning_params(entry["name"].get<std::string>()) : options.params;
+  result.start_params = entry.contains("params") ? entry["params"] : nlohmann::json::object();
+  const bool by_rule = result.start_params.is_object() && result.start_params.contains("rule");
+  const std::string params_prefix = "estimators[" + std::to_string(index) + "].params.";
+  for (const auto& [path, value] : scenario.grid.front().overrides) {
+    if (!path.starts_with(params_prefix)) continue;
+    const std::string key = path.substr(params_prefix.size());
+    // A rule's inputs are replaced by the tuned numbers too: one set of gains for the whole grid.
+    if (by_rule || std::find(result.keys.begin(), result.keys.end(), key) != result.keys.end()) {
+      throw std::invalid_argument("the scenario sweeps " + path + ", which tuning " + options.estimator +
+                                  " would replace; tune it or sweep it, not both");
     }
   }
-  TuneResult result;
-  const nlohmann::json& entry = scenario.grid.front().scenario["estimators"][index];
-  result.start_params = entry.contains("params") ? entry["params"] : nlohmann::json::object();
+  // The numbers the search starts from: the params as given, or what the rule makes of them at
+  // the first grid point (parse_case resolves rules).
+  const nlohmann::json numbers =
+      parse_case(scenario.grid.front().scenario, scenario.name + ": $").estimators[index].params;
   const std::string params_path = scenario.name + ": $.estimators[" + std::to_string(index) + "].params";
   std::vector<double> x0;
-  for (const std::string& key : options.params) {
+  for (const std::string& key : result.keys) {
     const std::string path = params_path + "." + key;
-    if (!result.start_params.contains(key)) {
-      throw JsonInputError(path, "missing; give the starting value of the tuned parameter \"" + key + "\" there");
+    if (!numbers.contains(key)) {
+      std::string known;
+      for (const auto& [k, v] : numbers.items()) known += (known.empty() ? "" : ", ") + k;
+      throw JsonInputError(path, std::string(by_rule ? "not given by the rule" : "missing") +
+                                     "; the tuned parameter \"" + key + "\" needs a starting value (" +
+                                     entry["name"].get<std::string>() + " has " + known + ")");
     }
-    const double v = read_number(result.start_params[key], path);
-    if (!(v > 0)) throw JsonInputError(path, "expected a number > 0 to tune on a log scale, got " + json_snippet(result.start_params[key]));
+    const double v = read_number(numbers[key], path);
+    if (!(v > 0)) throw JsonInputError(path, "expected a number > 0 to tune on a log scale, got " + json_snippet(numbers[key]));
     result.start_values.push_back(v);
     x0.push_back(std::log(v));
   }
@@ -200,8 +227,8 @@ TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
   };
   const auto f = [&](const std::vector<double>& x) {
     try {
-      return evaluate_params(scenario, options.estimator, with_values(result.start_params, options.params, values_of(x)),
-                             train, options.objective, options.threads)
+      return evaluate_params(scenario, options.estimator, with_values(numbers, result.keys, values_of(x)), train,
+                             options.objective, options.threads)
           .objective;
     } catch (const std::invalid_argument&) {
       return std::numeric_limits<double>::infinity();  // parameters the estimator rejects
@@ -213,7 +240,7 @@ TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
   result.evaluations = best.evaluations;
   result.searches = best.searches;
   result.tuned_values = values_of(best.x);
-  result.tuned_params = with_values(result.start_params, options.params, result.tuned_values);
+  result.tuned_params = with_values(numbers, result.keys, result.tuned_values);
   result.train_tuned = evaluate_params(scenario, options.estimator, result.tuned_params, train, options.objective, options.threads);
   result.test_start = evaluate_params(scenario, options.estimator, result.start_params, test, options.objective, options.threads);
   result.test_tuned = evaluate_params(scenario, options.estimator, result.tuned_params, test, options.objective, options.threads);
@@ -227,8 +254,9 @@ nlohmann::json tuned_gains_json(const Scenario& scenario, const TuneOptions& opt
           {"scenario", scenario.name},
           {"estimator", options.estimator},
           {"params", result.tuned_params},
-          {"tuned", named_values(options.params, result.tuned_values)},
-          {"start", named_values(options.params, result.start_values)},
+          {"tuned", named_values(result.keys, result.tuned_values)},
+          {"start", named_values(result.keys, result.start_values)},
+          {"start_params", result.start_params},
           {"objective",
            {{"metric", options.objective.metric},
             {"time_weight", options.objective.time_weight},
@@ -259,7 +287,7 @@ nlohmann::json apply_tuned_gains(nlohmann::json scenario, const nlohmann::json& 
   const nlohmann::json& params = r.required("params");
   if (!params.is_object()) throw JsonInputError(r.child_path("params"), "expected an object of the estimator's params");
   // What produced the gains: kept for the reader, not needed to apply them.
-  for (const char* key : {"scenario", "tuned", "start", "objective", "seeds", "search", "train", "test", "timing", "provenance"}) {
+  for (const char* key : {"scenario", "tuned", "start", "start_params", "objective", "seeds", "search", "train", "test", "timing", "provenance"}) {
     r.optional(key);
   }
   r.finish();

@@ -13,13 +13,19 @@
 // ratio, whatever the parameter's scale. Points whose parameters the estimator rejects are
 // infeasible (J = +inf).
 //
+// The search starts from the estimator's params in the scenario: explicit numbers, or the values
+// its tuning rule gives ({"rule": ...}, estimators/tuning_rules.h), so that every estimator can be
+// tuned from its documented rule without copying the rule's numbers into the scenario. With no
+// keys named, the tuner tunes the estimator's natural parameters (natural_tuning_params).
+//
 // The tuned-gains file (schema stobench/tuned-gains/v1, docs/gain_tuning.md) holds the
-// estimator's whole "params" object with the tuned values; `stobench run --gains FILE` puts it in
-// place of the params of the estimator with the same label.
+// estimator's whole "params" object with the tuned values (a rule resolved into numbers);
+// `stobench run --gains FILE` puts it in place of the params of the estimator with the same label.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bench/nelder_mead.h"
@@ -41,9 +47,17 @@ struct TuneObjective {
 /// The metric names TuneObjective accepts, with one line each.
 std::vector<std::pair<std::string, std::string>> tune_metric_catalogue();
 
+/// The keys `stobench tune` tunes when none are named, for each estimator name of the registry
+/// (bench/estimator_set.h): the ones that set its bandwidth and damping, or its noise intensities,
+/// and no redundant one (docs/gain_tuning.md gives the reason for each). Throws
+/// std::invalid_argument for an unknown name.
+std::vector<std::string> natural_tuning_params(std::string_view estimator_name);
+
 struct TuneOptions {
   std::string estimator;             ///< the label of the estimator to tune
-  std::vector<std::string> params;   ///< keys of its "params", each a number > 0 in the scenario
+  /// Keys of its "params" (explicit, or given by its rule), each a number > 0; empty: the natural
+  /// parameters of its name.
+  std::vector<std::string> params;
   TuneObjective objective;
   int train_seeds = 4;
   int test_seeds = 4;
@@ -62,14 +76,19 @@ struct Evaluation {
 };
 
 struct TuneResult {
-  nlohmann::json start_params;   ///< the estimator's params as given
-  nlohmann::json tuned_params;   ///< with the tuned keys replaced
-  std::vector<double> start_values, tuned_values;  ///< of options.params, in order
+  std::vector<std::string> keys; ///< the tuned keys: options.params, or the natural ones
+  nlohmann::json start_params;   ///< the estimator's params as given (numbers or a rule)
+  nlohmann::json tuned_params;   ///< the start point's numbers with the tuned keys replaced
+  std::vector<double> start_values, tuned_values;  ///< of keys, in order
   Evaluation train_start, train_tuned, test_start, test_tuned;
   int evaluations = 0;           ///< objective evaluations of the search
   int searches = 0;
   double seconds = 0.0;          ///< wall clock; not reproducible
 };
+
+/// The position of the estimator labelled `label` in the scenario's list (throws
+/// std::invalid_argument, with a "did you mean", when there is none).
+std::size_t estimator_index(const Scenario& scenario, const std::string& label);
 
 /// Checks options against the scenario (throws std::invalid_argument naming the option or the
 /// JSON path), then searches.

@@ -12,6 +12,10 @@ namespace {
 
 using Point = std::vector<double>;
 
+/// Plateau probes reach 2^kPlateauDoublings initial steps from x0 (e^8 ≈ 3000 in a log-parameter
+/// at the default step 0.5).
+constexpr int kPlateauDoublings = 4;
+
 struct Vertex {
   Point x;
   double f;
@@ -37,6 +41,14 @@ class Search {
   }
 
   bool budget_left() const { return evaluations_ < o_.max_evaluations; }
+
+  /// Every vertex as good as the first, to the convergence test's f tolerance.
+  bool flat(const std::vector<Vertex>& s) const {
+    for (const Vertex& v : s) {
+      if (!(std::abs(v.f - s[0].f) <= o_.f_tolerance * (1.0 + std::abs(s[0].f)))) return false;
+    }
+    return true;
+  }
 
   /// One simplex search from the given vertices (n + 1 of them).
   void run(std::vector<Vertex> s) {
@@ -112,17 +124,40 @@ NelderMeadResult minimize_nelder_mead(const std::function<double(const std::vect
   std::uint64_t draw = 0;
   // The k-th uniform number in [0, 1) of the seed's SplitMix64 stream (53 high bits).
   const auto uniform = [&] { return static_cast<double>(replicate_seed(options.seed, static_cast<int>(draw++)) >> 11) * 0x1p-53; };
-  for (int k = 0; k <= options.restarts && search.budget_left(); ++k) {
-    std::vector<Vertex> simplex{k == 0 ? search.evaluate(x0) : search.best()};
-    const Point start = simplex.front().x;
+  const auto simplex_around = [&](const Vertex& first, bool random_edges) {
+    std::vector<Vertex> simplex{first};
     for (std::size_t i = 0; i < n; ++i) {
-      Point x = start;
+      Point x = first.x;
       // The first simplex is the usual one (+step on each axis); a restart's edges have random
       // signs and lengths in [step/2, 3 step/2), so it probes directions the last search missed.
       double step = options.initial_step;
-      if (k > 0) step *= (uniform() < 0.5 ? -1.0 : 1.0) * (0.5 + uniform());
+      if (random_edges) step *= (uniform() < 0.5 ? -1.0 : 1.0) * (0.5 + uniform());
       x[i] += step;
       simplex.push_back(search.evaluate(std::move(x)));
+    }
+    return simplex;
+  };
+  for (int k = 0; k <= options.restarts && search.budget_left(); ++k) {
+    std::vector<Vertex> simplex = simplex_around(k == 0 ? search.evaluate(x0) : search.best(), k > 0);
+    if (k == 0 && search.flat(simplex)) {
+      // A plateau (e.g. a penalty for every run): the simplex would only shrink on it. Probe
+      // x0 ± 2^m step along each axis and along the diagonal (every coordinate at once: all
+      // gains scaled by one factor, in log-parameters), m = 0 .. kPlateauDoublings, and start
+      // from the best point once one is better than x0.
+      const Vertex start = simplex.front();
+      for (int m = 0; m <= kPlateauDoublings && !(search.best().f < start.f) && search.budget_left(); ++m) {
+        for (std::size_t d = 0; d < (n > 1 ? n + 1 : n); ++d) {
+          for (const double sign : {-1.0, 1.0}) {
+            if (m == 0 && sign > 0 && d < n) continue;  // a vertex of the first simplex
+            Point x = x0;
+            for (std::size_t i = 0; i < n; ++i) {
+              if (d == n || d == i) x[i] += sign * std::ldexp(options.initial_step, m);
+            }
+            search.evaluate(std::move(x));
+          }
+        }
+      }
+      if (search.best().f < start.f) simplex = simplex_around(search.best(), false);
     }
     search.run(std::move(simplex));
     ++result.searches;

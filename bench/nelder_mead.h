@@ -7,6 +7,10 @@
 // McKinnon 1998), so the search restarts from its best point with a fresh simplex; the restart
 // simplices are drawn from the SplitMix64 stream of `seed`, so a search is a pure function of
 // (f, x0, options). A non-finite f (NaN, ±inf) counts as +inf: the point is infeasible.
+// When the first simplex is flat (every vertex as good as x0: a plateau, e.g. a penalty for every
+// run of a tuned estimator), the search probes x0 ± 2^m·initial_step along each axis and along
+// the diagonal, m = 0..4, and starts from the best point once one is better: the simplex method
+// alone would only shrink there.
 
 #include <cstdint>
 #include <functional>

@@ -59,6 +59,23 @@ TEST(EstimatorSet, ErrorsNameTheJsonPath) {
   EXPECT_NE(unknown.find("super_twisting"), std::string::npos) << unknown;  // lists the known names
 }
 
+TEST(EstimatorSet, TheSuperTwistingDiscretizationIsAParameter) {
+  const nlohmann::json gains = {{"alpha", 20.0}, {"lambda", 17.0}};
+  EXPECT_EQ(estimator_params<Model>(make_estimator("super_twisting", gains, model(), 1e-3, "x"))["discretization"],
+            "explicit_euler");  // the paper's (9) when none is named
+  for (Discretization d : kAllDiscretizations) {
+    nlohmann::json p = gains;
+    p["discretization"] = discretization_name(d);
+    const AnyEstimator<Model> e = make_estimator("super_twisting", p, model(), 1e-3, "x");
+    EXPECT_EQ(std::get<SuperTwistingObserver<Model>>(e).discretization(), d);
+  }
+  nlohmann::json typo = gains;
+  typo["discretization"] = "implicid";
+  const std::string message = error_of([&] { make_estimator("super_twisting", typo, model(), 1e-3, "s.e[4]"); });
+  EXPECT_NE(message.find("s.e[4].params.discretization"), std::string::npos) << message;
+  EXPECT_NE(message.find("did you mean \"implicit\""), std::string::npos) << message;
+}
+
 TEST(EstimatorSet, ParsesEstimatorLists) {
   EXPECT_EQ(parse_estimator_list("all").size(), estimator_names().size());
   EXPECT_EQ(parse_estimator_list("levant,luenberger"), (std::vector<std::string>{"levant", "luenberger"}));

@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bench/case_spec.h"
+#include "bench/estimator_set.h"
 #include "bench/json_reader.h"
 #include "bench/nelder_mead.h"
 #include "estimators/gain_design.h"
+#include "estimators/tuning_rules.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -68,6 +71,22 @@ TEST(NelderMead, IsAPureFunctionOfTheSeedAndRestartsDifferPerSeed) {
   EXPECT_EQ(a.x, b.x);  // bit for bit
   EXPECT_EQ(a.evaluations, b.evaluations);
   EXPECT_GE(a.searches, 2);
+}
+
+TEST(NelderMead, LeavesAPlateauForTheBetterSide) {
+  // f = 1 on (−2.5, 2.5), a penalty plateau around x0 = 0; outside, two wells, the deeper at 4. The
+  // first simplex {0, 0.5} is flat; the probes at ±0.5, ±1, ±2, ±4 find both wells and take the
+  // deeper one.
+  const auto f = [](const std::vector<double>& x) {
+    if (std::abs(x[0]) < 2.5) return 1.0;
+    return x[0] > 0 ? std::pow(x[0] - 4, 2) : 0.5 + std::pow(x[0] + 4, 2);
+  };
+  NelderMeadOptions o;
+  o.max_evaluations = 100;
+  o.x_tolerance = 1e-6;
+  const NelderMeadResult r = minimize_nelder_mead(f, {0.0}, o);
+  EXPECT_NEAR(r.x[0], 4.0, 1e-3);  // f ~ (Δx)² at the bottom; x tolerance 1e-6, f tolerance 1e-4
+  EXPECT_LT(r.value, 1e-6);
 }
 
 TEST(NelderMead, RejectsBadOptionsNamingThem) {
@@ -170,6 +189,107 @@ TEST(GainTuner, TunedGainsAreNoWorseThanTheRuleGainsOnHeldOutSeeds) {
   EXPECT_EQ(r.test_tuned.converged, r.test_tuned.cells);
 }
 
+// --- Every estimator from its tuning rule, on noisy samples. ---
+
+TEST(NaturalTuningParams, EveryEstimatorHasThemAndItsRuleGivesEachAsAPositiveNumber) {
+  ScenarioKnowledge k;
+  k.delta = 1e-3;
+  k.f_plus = 17;
+  k.acceleration_bound = 82.886;
+  for (std::string_view name : estimator_names()) {
+    const std::vector<std::string> keys = natural_tuning_params(name);
+    EXPECT_FALSE(keys.empty()) << name;
+    const nlohmann::json rule = tuned_params(name, k);
+    for (const std::string& key : keys) {
+      // Tunable from the rule on a log scale: the rule gives it, as a number > 0.
+      ASSERT_TRUE(rule.contains(key)) << name << "." << key;
+      EXPECT_TRUE(rule[key].is_number() && rule[key].get<double>() > 0) << name << "." << key;
+    }
+  }
+  EXPECT_THROW(natural_tuning_params("ukf"), std::invalid_argument);
+}
+
+constexpr double kNoiseStd = 1e-4;  // [rad]: the backward difference's noise, √2 σ/δ = 0.14 rad/s, exceeds the band
+
+/// The paper's pendulum at 1 kHz for 1 s, position noise σ = kNoiseStd, every named estimator at
+/// its default rule (the knowledge of bench/scenarios/paper_example.json; σ from the sensor). The
+/// truth's RK4 step is 1e-4 s, which keeps its error far below the estimators' (the event-driven
+/// stick-slip handles the friction's switches).
+nlohmann::json noisy_rule_scenario(const std::vector<std::string>& names) {
+  nlohmann::json j = pendulum_scenario({{"alpha", 20}, {"lambda", 17}}, 1e-3, 1.0);
+  j["sampling"]["truth_max_substep"] = 1e-4;
+  j["measurement"] = {{"noise", {{"kind", "gaussian"}, {"std", kNoiseStd}}}};
+  j["estimators"] = nlohmann::json::array();
+  for (const std::string& name : names) {
+    j["estimators"].push_back({{"name", name},
+                               {"params",
+                                {{"rule", "default"},
+                                 {"f_plus", 17},
+                                 {"acceleration_bound", 82.886},
+                                 {"initial_position_spread", 0.7853981633974483}}}});
+  }
+  return j;
+}
+
+TEST(GainTuner, StartsFromTheRuleAndWritesItsNumbers) {
+  const Scenario s = parse_scenario(noisy_rule_scenario({"luenberger"}), "inline");
+  TuneOptions o = small_tune({});
+  o.estimator = "luenberger";
+  o.search.max_evaluations = 8;
+  const TuneResult r = tune_gains(s, o);
+  EXPECT_EQ(r.keys, natural_tuning_params("luenberger"));
+  // The start is what the rule gives for this scenario's knowledge, σ read from its sensor.
+  ScenarioKnowledge k;
+  k.delta = 1e-3;
+  k.noise_std = kNoiseStd;
+  k.f_plus = 17;
+  k.acceleration_bound = 82.886;
+  k.initial_position_spread = 0.7853981633974483;
+  const nlohmann::json rule = tuned_params("luenberger", k);
+  EXPECT_EQ(r.start_values, (std::vector<double>{rule["omega_n"].get<double>(), rule["zeta"].get<double>()}));
+  EXPECT_EQ(r.start_params["rule"], "default");
+  EXPECT_FALSE(r.tuned_params.contains("rule"));  // numbers, which make_estimator reads
+  EXPECT_EQ(r.tuned_params["omega_n"], r.tuned_values[0]);
+  const nlohmann::json file = tuned_gains_json(s, o, r);
+  EXPECT_EQ(file["start_params"], r.start_params);
+  EXPECT_EQ(apply_tuned_gains(noisy_rule_scenario({"luenberger"}), file, "g.json")["estimators"][0]["params"],
+            r.tuned_params);
+}
+
+TEST(GainTuner, TunedGainsAreNoWorseThanTheRuleOnHeldOutSeedsForALinearObserverAndAKalmanFilter) {
+  // A model-based observer and a model-free filter, each tuned from its rule over 2 noise
+  // realizations and evaluated on 3 others. Nothing forces the held-out value down: the search
+  // sees the training seeds only, so this checks that what it learns is the filter's bandwidth,
+  // not the noise of its training seeds.
+  for (const std::string name : {"luenberger", "kalman"}) {
+    const Scenario s = parse_scenario(noisy_rule_scenario({name}), "inline");
+    TuneOptions o = small_tune({});
+    o.estimator = name;
+    o.train_seeds = 2;
+    o.test_seeds = 3;
+    o.search.max_evaluations = 40;
+    const TuneResult r = tune_gains(s, o);
+    std::vector<std::uint64_t> test;
+    for (int k = 0; k < o.test_seeds; ++k) test.push_back(replicate_seed(o.seed, o.train_seeds + k));
+    const Evaluation by_rule = evaluate_params(s, name, s.source["estimators"][0]["params"], test, o.objective, 2);
+    EXPECT_EQ(by_rule.objective, r.test_start.objective) << name;  // the start is the rule
+    ASSERT_EQ(r.test_tuned.converged, r.test_tuned.cells) << name;
+    EXPECT_LE(r.test_tuned.objective, by_rule.objective) << name;
+    EXPECT_NE(r.tuned_values, r.start_values) << name;  // the rule is not already the optimum
+  }
+}
+
+TEST(GainTuner, PassesTheSuperTwistingDiscretizationThroughItsRule) {
+  nlohmann::json j = noisy_rule_scenario({"super_twisting"});
+  j["estimators"][0]["params"]["discretization"] = "semi_implicit";
+  const CaseSpec c = parse_case(j, "inline: $");
+  EXPECT_EQ(c.estimators[0].params["discretization"], "semi_implicit");
+  EXPECT_EQ(c.estimators[0].params["alpha"], design_gains_condition5(17, 0.1).alpha);  // the rule's α = 3 f+
+  j = noisy_rule_scenario({"luenberger"});
+  j["estimators"][0]["params"]["discretization"] = "semi_implicit";  // not a choice of this estimator
+  EXPECT_THROW(parse_case(j, "inline: $"), JsonInputError);
+}
+
 TEST(GainTuner, IsDeterministicForASeedWhateverTheThreads) {
   const Scenario s = parse_scenario(pendulum_scenario({{"alpha", 20}, {"lambda", 17}}), "inline");
   TuneOptions o = small_tune({"alpha", "lambda"});
@@ -259,6 +379,49 @@ TEST(TuneCommandLine, WritesAGainsFileThatRunAccepts) {
   const testing::CommandResult bad = testing::run_command(bin + " tune " + testing::shell_quote(scenario) +
                                                           " --estimator sto --params alpha --metric nope");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  fs::remove_all(dir);
+}
+
+TEST(TuneCommandLine, TunesSeveralEstimatorsFromTheirRulesIntoOneFileEach) {
+  const fs::path dir = fs::temp_directory_path() / ("stobench_test_tune_many_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scenario = (dir / "s.json").string(), gains = (dir / "gains").string();
+  nlohmann::json j = noisy_rule_scenario({"luenberger", "levant"});
+  j["sampling"]["duration"] = 0.5;
+  std::ofstream(scenario) << j.dump();
+  const std::string bin = std::string(STOBENCH_BINARY);
+  const std::string tune = bin + " tune " + testing::shell_quote(scenario) +
+                           " --train-seeds 1 --test-seeds 1 --max-evaluations 6 --threads 2 ";
+  // Every label is checked before the first search: a typo costs no search and writes no file.
+  const testing::CommandResult typo =
+      testing::run_command(tune + "--estimator luenberger,levnat --out-dir " + testing::shell_quote(gains));
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_NE(typo.output.find("did you mean \"levant\""), std::string::npos) << typo.output;
+  EXPECT_FALSE(fs::exists(gains));
+  const testing::CommandResult one_file = testing::run_command(tune + "--estimator luenberger,levant --out x.json");
+  EXPECT_EQ(one_file.exit_code, 2) << one_file.output;
+  EXPECT_NE(one_file.output.find("--out-dir"), std::string::npos) << one_file.output;
+
+  const testing::CommandResult ok =
+      testing::run_command(tune + "--estimator luenberger,levant --out-dir " + testing::shell_quote(gains));
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  std::string run = bin + " run " + testing::shell_quote(scenario) + " --quiet --out " + testing::shell_quote(dir.string());
+  for (const std::string label : {"luenberger", "levant"}) {
+    const nlohmann::json file = nlohmann::json::parse(std::ifstream(fs::path(gains) / (label + ".gains.json")));
+    EXPECT_EQ(file["estimator"], label);
+    std::vector<std::string> tuned;
+    for (const auto& [key, value] : file["tuned"].items()) tuned.push_back(key);
+    std::vector<std::string> natural = natural_tuning_params(label);
+    std::sort(natural.begin(), natural.end());
+    EXPECT_EQ(tuned, natural) << label;  // no --params: the natural ones
+    run += " --gains " + testing::shell_quote((fs::path(gains) / (label + ".gains.json")).string());
+  }
+  const testing::CommandResult ran = testing::run_command(run);
+  ASSERT_EQ(ran.exit_code, 0) << ran.output;
+  const nlohmann::json recorded = nlohmann::json::parse(std::ifstream(dir / "tune_test" / "scenario.json"));
+  EXPECT_FALSE(recorded["estimators"][0]["params"].contains("rule"));
+  EXPECT_FALSE(recorded["estimators"][1]["params"].contains("rule"));
   fs::remove_all(dir);
 }
 
