@@ -40,14 +40,19 @@ publish_study() {
   "$python" bench/plot_table.py "results/studies/$name/table.json"
 }
 
-echo "== gains tuned by optimization"
-"$stobench" tune bench/scenarios/tuned_gains.json --estimator sto_tuned --params alpha,lambda \
-  --train-seeds 2 --test-seeds 2 --seed 101 --max-evaluations 150 \
-  --out results/tuned_gains/sto_tuned.gains.json
+echo "== gains tuned by optimization: every estimator at its tuning rule and tuned from it"
+# Tuned on seeds 101.. (4 to train, 4 held out), evaluated by the study on its own seeds 1..8.
+tuned=super_twisting_tuned,super_twisting_semi_implicit_tuned,super_twisting_implicit_tuned,levant_tuned
+tuned+=,luenberger_tuned,high_gain_tuned,ekf_tuned,ekf_friction_tuned,kalman_tuned,kalman_ca_tuned
+rm -f results/tuned_gains/*.gains.json
+"$stobench" tune bench/scenarios/tuned_gains.json --estimator "$tuned" --aggregate mean --time-weight 0.1 \
+  --train-seeds 4 --test-seeds 4 --seed 101 --max-evaluations 120 --out-dir results/tuned_gains
+gains=()
+for file in results/tuned_gains/*.gains.json; do gains+=(--gains "$file"); done
 rm -rf "$build_dir/studies/tuned_gains"
-"$stobench" run bench/scenarios/tuned_gains.json --gains results/tuned_gains/sto_tuned.gains.json \
-  --out "$build_dir/studies"
+"$stobench" run bench/scenarios/tuned_gains.json "${gains[@]}" --out "$build_dir/studies"
 cp "$build_dir/studies/tuned_gains/table.json" "$build_dir/studies/tuned_gains/table.md" results/tuned_gains/
+"$python" bench/plot_tuned_gains.py results/tuned_gains/table.json results/tuned_gains
 
 echo "== built-in studies"
 # tuned_gains runs above with its tuned gains; monte_carlo_throughput is the 1000-seed timing of
