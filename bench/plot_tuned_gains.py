@@ -83,6 +83,7 @@ def plot(table, found, out):
         ax.set_ylabel(label)
         ax.grid(True, axis="y", which="both", alpha=0.3)
     axes[0].legend(fontsize=8)
+    axes[1].set_xlim(-0.6, len(names) - 0.4)  # room for the labels of missing bars at both ends
     axes[1].set_xticks(range(len(names)))
     axes[1].set_xticklabels(names, rotation=30, ha="right", fontsize=8)
     fig.suptitle(f"{table['study']}: every estimator at its tuning rule and at tuned gains "
