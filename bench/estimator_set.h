@@ -7,6 +7,8 @@
 // JSON parameters, per name (a vector parameter is a number, applied to every coordinate, or an
 // array of n numbers); errors name the JSON path, e.g. "scenario.estimators[2].params.zeta":
 //   super_twisting  alpha, lambda                       (eq. (4), (9))
+//                   discretization (optional): explicit_euler (the paper's (9), default),
+//                   semi_implicit or implicit (estimators/super_twisting_step.h)
 //   luenberger      omega_n, zeta                       (designed error poles)
 //   high_gain       a1, a2, epsilon
 //   ekf             measurement_variance, acceleration_density, initial_position_variance,
@@ -68,7 +70,7 @@ Vec<N> read_vec(JsonObjectReader& p, const char* key) {
 /// "injection_time_constant" of the super-twisting schemes.
 inline SuperTwistingOptions read_super_twisting_options(JsonObjectReader& p) {
   SuperTwistingOptions o;
-  std::vector<std::string> names;
+  std::vector<std::string> names;  // for the reader's "did you mean"
   for (Discretization d : kAllDiscretizations) names.emplace_back(discretization_name(d));
   o.discretization = parse_discretization(p.choice("discretization", names, names.front()));
   o.injection_time_constant = p.positive_number("injection_time_constant", o.injection_time_constant);
