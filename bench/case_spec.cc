@@ -13,7 +13,7 @@
 namespace stobench {
 namespace {
 
-/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "friction"}.
+/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "friction", "inertia"}.
 NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, EstimatorSpec& spec) {
   NominalTerms terms;
   if (!j) return terms;
@@ -23,6 +23,8 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
     spec.mismatch.parameter_fraction = mr.number("parameter_fraction", 0.0);
     if (const nlohmann::json* f = mr.optional("friction")) spec.mismatch_friction = *f;
     spec.mismatch_friction_path = mr.child_path("friction");
+    if (mr.has("inertia")) spec.mismatch_inertia = mr.positive_number("inertia");
+    spec.mismatch_inertia_path = mr.child_path("inertia");
     mr.finish();
     validated_at(spec.mismatch, r.child_path("mismatch"));
   }
@@ -146,6 +148,9 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   top.string("name");
   top.string("description", "");
   top.optional("seeds");  // read by parse_scenario
+  // The record of `run --identification` (bench/identification_source.h): what was applied is
+  // already in the estimators; kept for the reader.
+  top.optional("identification");
 
   c.plant = top.required("plant");
   c.plant_path = top.child_path("plant");

@@ -2,6 +2,7 @@
 // One grid point of a scenario in typed form: what a Monte Carlo cell runs.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct EstimatorSpec {
   ModelMismatch mismatch;   ///< the model's parameters off by a fraction
   nlohmann::json mismatch_friction;  ///< the model's Coulomb-viscous levels (null: the plant's, plant_registry.h)
   std::string mismatch_friction_path;
+  std::optional<double> mismatch_inertia;  ///< the model's inertia (null: the plant's, plant_registry.h)
+  std::string mismatch_inertia_path;
   std::string initial_estimate = "zero";  ///< "zero" (the paper's choice) or "measured"
   std::string path;         ///< its JSON path (the list element), for error messages
 };
@@ -64,7 +67,8 @@ Estimate<N> initial_state(const CaseSpec& spec) {
 /// The estimator's nominal model of plant (plant_registry.h's estimator_model).
 template <class Plant>
 auto model_of(const Plant& plant, const EstimatorSpec& e) {
-  return estimator_model(plant, e.model_terms, e.mismatch, e.mismatch_friction, e.mismatch_friction_path);
+  return estimator_model(plant, e.model_terms, e.mismatch, e.mismatch_friction, e.mismatch_friction_path,
+                         e.mismatch_inertia, e.mismatch_inertia_path);
 }
 
 /// Builds everything the case names (plant, controller, estimators) without simulating, so that

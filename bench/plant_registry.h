@@ -12,6 +12,7 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -165,14 +166,36 @@ auto with_joint_frictions(Plant p, const nlohmann::json& j, const std::string& p
   return p;
 }
 
+/// The model plant with its inertia set to J ("model.mismatch.inertia", e.g. an identified J):
+/// the pendulum's inertia, the mass of a mass-spring or of the stick-slip rig. The arm's mass
+/// matrix depends on q through several parameters, so one number cannot set it.
+inline Pendulum with_model_inertia(Pendulum p, double j, const std::string&) {
+  p.inertia = j;
+  return p;
+}
+inline MassSpring with_model_inertia(MassSpring p, double j, const std::string&) {
+  p.mass = j;
+  return p;
+}
+inline StickSlipRig with_model_inertia(StickSlipRig p, double j, const std::string&) {
+  p.mass = j;
+  return p;
+}
+inline TwoLinkArm with_model_inertia(const TwoLinkArm&, double, const std::string& path) {
+  throw JsonInputError(path, "the two-link arm's mass matrix M(q) is not one number; give the inertia for a "
+                             "one-joint plant only");
+}
+
 /// The estimator's nominal model of plant: its Coulomb twin, with the friction levels of
-/// mismatch_friction when given (one object or an array of n, coulomb_viscous), scaled by the
-/// mismatch's parameter fraction (nominal_model.h).
+/// mismatch_friction when given (one object or an array of n, coulomb_viscous) and the inertia
+/// of mismatch_inertia when given, scaled by the mismatch's parameter fraction (nominal_model.h).
 template <class Plant>
 PlantNominalModel<ModelPlantOf<Plant>> estimator_model(const Plant& plant, const NominalTerms& terms,
                                                        const ModelMismatch& mismatch,
                                                        const nlohmann::json& mismatch_friction,
-                                                       const std::string& friction_path) {
+                                                       const std::string& friction_path,
+                                                       std::optional<double> mismatch_inertia,
+                                                       const std::string& inertia_path) {
   ModelPlantOf<Plant> twin = coulomb_twin(plant);
   if (!mismatch_friction.is_null()) {
     const auto check_law = [&](const nlohmann::json& f, const std::string& at) {
@@ -187,6 +210,7 @@ PlantNominalModel<ModelPlantOf<Plant>> estimator_model(const Plant& plant, const
     }
     twin = with_joint_frictions(twin, mismatch_friction, friction_path);
   }
+  if (mismatch_inertia) twin = with_model_inertia(twin, *mismatch_inertia, inertia_path);
   return mismatched_nominal_model(twin, terms, mismatch);
 }
 
