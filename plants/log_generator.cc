@@ -17,18 +17,6 @@ nlohmann::json LogNoise::describe() const {
           {"outlier_size", outlier_size}, {"seed", seed}, {"generator", "xoshiro256** seeded by SplitMix64, Box-Muller"}};
 }
 
-void MultisineInput::validate() const {
-  require_finite(amplitude, "multisine.amplitude");
-  require_positive(base_frequency, "multisine.base_frequency");
-  require(components >= 1, "multisine.components must be >= 1, got " + std::to_string(components));
-  require_finite(bias, "multisine.bias");
-}
-
-nlohmann::json MultisineInput::describe() const {
-  return {{"kind", "schroeder_multisine"}, {"amplitude", amplitude}, {"base_frequency", base_frequency},
-          {"components", components}, {"bias", bias}};
-}
-
 void add_position_noise(MotionLog& log, const LogNoise& noise) {
   noise.validate();
   Rng rng(noise.seed);

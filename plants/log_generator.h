@@ -1,22 +1,26 @@
 #pragma once
-// Logs without hardware: a plant driven open loop by a multisine torque, sampled every δ by the
-// truth simulator, its position measured with Gaussian noise, quantization and outliers.
-//   y_k = Q(q(t_k) + σ n_k) (+ s with probability p),  Q(x) = Δ round(x / Δ),  n_k ~ N(0, 1)
-// from plants/random.h with an explicit seed. The input is the truth's input, unperturbed.
+// Logs without hardware: a plant run through the sampling loop (plants/sampled_run.h: the truth
+// simulator, the sensor of SamplingOptions with its noise and quantization, the input held
+// between samples), written as a MotionLog, then optionally corrupted further by LogNoise:
+//   y_k = Q(y_sensor,k + σ n_k) (+ s with probability p),  Q(x) = Δ round(x / Δ),  n_k ~ N(0, 1)
+// from plants/random.h with an explicit seed. The logged input is the controller's, without the
+// input disturbance the truth may see (a disturbance is what the identification must not know).
 
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <vector>
 
 #include "plants/log_csv.h"
 #include "plants/mechanical_plant.h"
+#include "plants/open_loop_inputs.h"
 #include "plants/random.h"
 #include "plants/sampled_run.h"
 
 namespace stobench {
 
+/// What is added to the positions of a log after the sensor: Gaussian noise, quantization and
+/// outliers, none by default.
 struct LogNoise {
   double position_std = 0.0;    ///< σ [rad]
   double quantization = 0.0;    ///< Δ [rad]; 0: none
@@ -28,57 +32,58 @@ struct LogNoise {
   nlohmann::json describe() const;
 };
 
-/// The open-loop input: a Schroeder-phased multisine (Schroeder 1970, low crest factor),
-///   u(t) = bias + A Σ_{i=1..n} sin(2π i f0 t − π i (i − 1) / n) / sqrt(n / 2),
-/// so that A is the RMS of the oscillating part. Kept here, private to the log generator.
-struct MultisineInput {
-  double amplitude = 1.0;        ///< A [N m]
-  double base_frequency = 0.25;  ///< f0 [Hz]
-  int components = 6;            ///< n
-  double bias = 0.0;             ///< [N m]
-
-  void validate() const;
-  double operator()(double t) const {
-    double u = 0.0;
-    for (int i = 1; i <= components; ++i) {
-      u += std::sin(2.0 * std::numbers::pi * i * base_frequency * t - std::numbers::pi * i * (i - 1) / components);
-    }
-    return bias + amplitude * u / std::sqrt(0.5 * components);
+/// The Schroeder-phased multisine (Schroeder 1970, low crest factor) of the identification
+/// examples, on every joint:
+///   u(t) = A Σ_{i=1..n} sin(2π i f0 t − π i (i − 1) / n) / sqrt(n / 2),
+/// so that A is the RMS of u; MultisineInput's default phases are exactly these.
+template <int N>
+MultisineInput<N> schroeder_multisine(double rms_amplitude, double base_frequency, int components) {
+  MultisineInput<N> m;
+  for (int i = 1; i <= components; ++i) {
+    m.amplitudes.push_back(rms_amplitude / std::sqrt(0.5 * components));
+    m.frequencies.push_back(i * base_frequency);
   }
-  nlohmann::json describe() const;
-};
+  m.validate();
+  return m;
+}
 
 struct GeneratedLog {
   MotionLog log;
-  std::vector<double> true_position;
-  std::vector<double> true_velocity;
+  std::vector<std::vector<double>> true_position;  ///< [joint][sample]
+  std::vector<std::vector<double>> true_velocity;  ///< [joint][sample]
 };
 
-/// Adds the noise of `noise` to the positions of a noise-free log (joint 0 and up).
+/// Adds the noise of `noise` to the positions of a log (joint 0 and up).
 void add_position_noise(MotionLog& log, const LogNoise& noise);
 
-/// Simulates a one-joint plant from rest at q0 under the multisine and logs it.
-template <MechanicalPlant Plant>
-GeneratedLog generate_log(const Plant& plant, const MultisineInput& input, const SamplingOptions& sampling,
-                          const LogNoise& noise, double q0 = 0.0) {
-  static_assert(Plant::kDim == 1, "the log generator drives one joint");
-  input.validate();
-  noise.validate();
-  const auto controller = [&input](double t, const Vec<1>&, const Vec<1>&) { return Vec<1>(input(t)); };
-  Estimate<1> x0;
-  x0.q[0] = q0;
-  const SampledRun<1> run = simulate_sampled(plant, controller, x0, sampling);
+/// A sampled run as a log: t_k, y_k, u_k of every joint, with the truth kept alongside.
+template <int N>
+GeneratedLog log_of_run(const SampledRun<N>& run, double delta) {
   GeneratedLog g;
-  g.log.q.assign(1, {});
-  g.log.u.assign(1, {});
+  g.log.q.assign(N, {});
+  g.log.u.assign(N, {});
+  g.true_position.assign(N, {});
+  g.true_velocity.assign(N, {});
   for (std::size_t k = 0; k < run.samples.size(); ++k) {
     g.log.t.push_back(run.samples[k].t);
-    g.log.q[0].push_back(run.samples[k].y[0]);
-    g.log.u[0].push_back(run.samples[k].u[0]);
-    g.true_position.push_back(run.truth[k].q[0]);
-    g.true_velocity.push_back(run.truth[k].qdot[0]);
+    for (int j = 0; j < N; ++j) {
+      g.log.q[j].push_back(run.samples[k].y[j]);
+      g.log.u[j].push_back(run.samples[k].u[j]);
+      g.true_position[j].push_back(run.truth[k].q[j]);
+      g.true_velocity[j].push_back(run.truth[k].qdot[j]);
+    }
   }
-  g.log.step = sampling.delta;
+  g.log.step = delta;
+  return g;
+}
+
+/// Simulates plant from x0 under controller (e.g. an open-loop input), through the sensor of
+/// sampling, and logs it with `noise` added.
+template <MechanicalPlant Plant, class Controller>
+GeneratedLog generate_log(const Plant& plant, const Controller& controller, const SamplingOptions& sampling,
+                          const LogNoise& noise, const Estimate<Plant::kDim>& x0 = {}) {
+  noise.validate();
+  GeneratedLog g = log_of_run(simulate_sampled(plant, controller, x0, sampling), sampling.delta);
   add_position_noise(g.log, noise);
   return g;
 }

@@ -18,7 +18,7 @@ namespace stobench {
 namespace {
 
 // The logs: 1 ms sampling, a multisine of 1 N m RMS from 0.25 to 1.5 Hz (plants/log_generator.h).
-const MultisineInput kInput{.amplitude = 1.0, .base_frequency = 0.25, .components = 6, .bias = 0.0};
+const MultisineInput<1> kInput = schroeder_multisine<1>(1.0, 0.25, 6);
 
 SamplingOptions sampling(double duration) { return {.delta = 1e-3, .duration = duration, .truth = {}}; }
 
@@ -170,9 +170,8 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
   // The same kind of run as the log, sampled every δ, the observer started at rest (as f+ assumes).
   const auto observe = [&](double delta) {
     SuperTwistingObserver<Model> observer(model, {Vec<1>(gains.alpha), Vec<1>(gains.lambda)}, delta);
-    const SampledRun<1> run = simulate_sampled(
-        truth, [](double t, const Vec<1>&, const Vec<1>&) { return Vec<1>(kInput(t)); }, Estimate<1>{},
-        {.delta = delta, .duration = 3.0, .truth = {}});
+    const SampledRun<1> run =
+        simulate_sampled(truth, kInput, Estimate<1>{}, {.delta = delta, .duration = 3.0, .truth = {}});
     observer.reset(Estimate<1>{});
     Outcome o;
     for (std::size_t k = 0; k < run.samples.size(); ++k) {
