@@ -36,9 +36,13 @@ target_compile_definitions(bench_core PRIVATE
   STOBENCH_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off"
   STOBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
+# Identification files as the source of a run's gains and model, and logs simulated from scenarios.
+add_library(bench_identification identification_logs.cc identification_source.cc)
+target_link_libraries(bench_identification PUBLIC bench_core identification)
+
 add_executable(stobench stobench_main.cc bench_report_commands.cc discretization_commands.cc identify_commands.cc
                paper_commands.cc plant_commands.cc run_commands.cc tune_commands.cc)
-target_link_libraries(stobench PRIVATE bench_core identification CLI11::CLI11)
+target_link_libraries(stobench PRIVATE bench_core bench_identification CLI11::CLI11)
 
 # The timings (Google Benchmark): step cost against hand-written floors, and the whole simulation.
 # scripts/bench.sh runs them and renders results/bench/ with `stobench bench-report`.

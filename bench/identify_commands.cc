@@ -1,20 +1,20 @@
 // stobench identify, stobench simulate-log: from a logged run to friction parameters, f+ and
-// gains (plants/friction_identification.h), and logs made without hardware
-// (plants/log_generator.h). See docs/identification.md.
+// gains (plants/friction_identification.h), and logs of a scenario's plant made without hardware
+// (bench/identification_logs.h). See docs/identification.md.
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "bench/commands.h"
+#include "bench/identification_logs.h"
+#include "bench/identification_source.h"
 #include "bench/provenance.h"
+#include "bench/scenario.h"
 #include "plants/friction_identification.h"
-#include "plants/friction_joint.h"
-#include "plants/log_generator.h"
-#include "plants/pendulum.h"
-#include "plants/stribeck_friction.h"
 
 namespace stobench {
 namespace {
@@ -46,6 +46,8 @@ void print_summary(const Identification& id, const MotionLog& log) {
                 f.velocity_range, id.options.k_sigma, f.at_estimate);
     std::printf("        unknown friction %.4g + velocity mismatch %.4g + nominal uncertainty %.4g\n",
                 f.unknown_friction, f.velocity_mismatch, f.nominal_uncertainty);
+    std::printf("   largest |qddot| in the log %.4g (the L of Levant's differentiator, which has no model)\n",
+                f.acceleration_bound);
     for (const GainRecommendation& g : j.gains) {
       std::printf("   gains (%s): alpha = %.6g, lambda = %.6g; condition (5) with q = %g %s (margin %+.3f)\n",
                   g.rule.c_str(), g.gains.alpha, g.gains.lambda, id.options.q,
@@ -60,7 +62,8 @@ void run_identify(const IdentifyCommand& c) {
   options.fit_inertia = !c.known_inertia;
   const Identification id = identify(log, options);
   print_summary(id, log);
-  const nlohmann::json doc = {{"kind", "friction_identification"},
+  const nlohmann::json doc = {{"schema", kIdentificationSchema},
+                              {"kind", "friction_identification"},
                               {"provenance", provenance_json()},
                               {"log", {{"path", c.log_path}, {"samples", log.samples()}, {"joints", log.joints()},
                                        {"step", log.step}}},
@@ -80,48 +83,56 @@ void run_identify(const IdentifyCommand& c) {
 }
 
 struct SimulateLogCommand {
-  std::string scenario = "pendulum";
+  std::string scenario;
   std::string out = "log.csv";
-  double delta = 1e-3;
-  double duration = 10.0;
-  MultisineInput input{};
-  LogNoise noise{};
-  bool with_velocity = false;
+  std::optional<double> delta, duration, noise, quantization;
+  SimulatedLogOptions options;
 };
 
-/// The built-in plants: the paper's pendulum, and a joint with Stribeck friction (LuGre's static
-/// map) whose Stribeck velocity the default multisine resolves.
-FrictionJoint<StribeckFriction> stribeck_joint() {
-  return {.inertia = 0.5,
-          .gravity = 0.0,
-          .offset = 0.0,
-          .joint_friction = {.coulomb = 0.25, .static_friction = 0.4, .stribeck_velocity = 0.2, .viscous = 0.2}};
+/// The scenario document named by c.scenario (a file, or a built-in name), with the command
+/// line's overrides put in place.
+nlohmann::json simulate_log_scenario(const SimulateLogCommand& c) {
+  nlohmann::json doc;
+  if (std::filesystem::exists(c.scenario)) {
+    doc = read_json_document(c.scenario);
+  } else if (std::optional<nlohmann::json> built_in = built_in_log_scenario(c.scenario)) {
+    doc = *built_in;
+  } else {
+    std::string names;
+    for (const std::string& n : built_in_log_scenario_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("simulate-log: \"" + c.scenario + "\" is neither a scenario file nor a built-in name (" +
+                                names + ")");
+  }
+  // Each override goes into its section, unless the section is not an object: parse_scenario
+  // then reports it at its path.
+  const auto section = [&doc](const char* name) -> nlohmann::json* {
+    if (!doc.is_object()) return nullptr;
+    nlohmann::json& s = doc[name];
+    if (s.is_null()) s = nlohmann::json::object();
+    return s.is_object() ? &s : nullptr;
+  };
+  if (nlohmann::json* sampling = c.delta || c.duration ? section("sampling") : nullptr) {
+    if (c.delta) (*sampling)["delta"] = *c.delta;
+    if (c.duration) (*sampling)["duration"] = *c.duration;
+  }
+  if (nlohmann::json* measurement = c.noise || c.quantization ? section("measurement") : nullptr) {
+    if (c.noise) {
+      // 0 is no noise; a negative σ is left for the scenario's check to reject.
+      (*measurement)["noise"] = *c.noise == 0.0 ? nlohmann::json{{"kind", "none"}}
+                                                : nlohmann::json{{"kind", "gaussian"}, {"std", *c.noise}};
+    }
+    if (c.quantization && *c.quantization != 0.0) (*measurement)["quantization"] = {{"resolution", *c.quantization}};
+    if (c.quantization && *c.quantization == 0.0) measurement->erase("quantization");
+  }
+  return doc;
 }
 
 void run_simulate_log(const SimulateLogCommand& c) {
-  const SamplingOptions sampling{.delta = c.delta, .duration = c.duration, .truth = {.max_substep = 1e-5}};
-  GeneratedLog g;
-  nlohmann::json plant;
-  if (c.scenario == "pendulum") {
-    g = generate_log(Pendulum::paper(), c.input, sampling, c.noise);
-    plant = Pendulum::paper().describe();
-  } else {
-    g = generate_log(stribeck_joint(), c.input, sampling, c.noise);
-    plant = stribeck_joint().describe();
-  }
-  if (c.with_velocity) g.log.qdot = {g.true_velocity};
-  nlohmann::json header = {{"kind", "simulated_log"}, {"provenance", provenance_json()}, {"plant", plant},
-                           {"input", c.input.describe()}, {"noise", c.noise.describe()},
-                           {"sampling", sampling.describe()}};
-  std::string text;
-  // The log's own record of where it came from, as comment lines the reader skips.
-  std::istringstream lines(header.dump(2));
-  for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
-  text += log_to_csv(g.log);
-  write_file_atomically(c.out, text);
-  std::printf("simulated %ld samples of %s (noise %g rad, quantization %g rad, outliers %g, seed %llu); wrote %s\n",
-              g.log.samples(), c.scenario.c_str(), c.noise.position_std, c.noise.quantization,
-              c.noise.outlier_fraction, static_cast<unsigned long long>(c.noise.seed), c.out.c_str());
+  const SimulatedLog log = simulate_log(simulate_log_scenario(c), c.scenario, c.options);
+  write_file_atomically(c.out, simulated_log_csv(log));
+  std::printf("simulated %ld samples of %d joint(s) of %s (seed %llu); wrote %s\n", log.run.log.samples(),
+              log.run.log.joints(), c.scenario.c_str(), static_cast<unsigned long long>(log.header["seed"].get<std::uint64_t>()),
+              c.out.c_str());
 }
 
 }  // namespace
@@ -169,22 +180,21 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->callback([id] { run_identify(*id); });
 
   auto sim = std::make_shared<SimulateLogCommand>();
-  CLI::App* sim_cmd = app.add_subcommand("simulate-log", "write a log of a simulated plant under a multisine input");
-  sim_cmd->add_option("scenario", sim->scenario, "pendulum (the paper's) or stribeck_joint")
-      ->check(CLI::IsMember({"pendulum", "stribeck_joint"}))
-      ->capture_default_str();
+  CLI::App* sim_cmd = app.add_subcommand("simulate-log", "write the log of a simulated run of a scenario's plant");
+  sim_cmd->add_option("scenario", sim->scenario,
+                      "a scenario file (docs/scenario.md), or a built-in: pendulum (the paper's), stribeck_joint")
+      ->required();
   sim_cmd->add_option("--out", sim->out, "the log (CSV)")->capture_default_str();
-  sim_cmd->add_option("--delta", sim->delta, "sampling interval [s]")->capture_default_str();
-  sim_cmd->add_option("--duration", sim->duration, "[s]")->capture_default_str();
-  sim_cmd->add_option("--amplitude", sim->input.amplitude, "multisine RMS [N m]")->capture_default_str();
-  sim_cmd->add_option("--base-frequency", sim->input.base_frequency, "multisine f0 [Hz]")->capture_default_str();
-  sim_cmd->add_option("--noise", sim->noise.position_std, "position noise sigma [rad]")->capture_default_str();
-  sim_cmd->add_option("--quantization", sim->noise.quantization, "position quantum [rad]")->capture_default_str();
-  sim_cmd->add_option("--outliers", sim->noise.outlier_fraction, "share of samples with a spike")
+  sim_cmd->add_option("--delta", sim->delta, "sampling interval [s] (replaces the scenario's)");
+  sim_cmd->add_option("--duration", sim->duration, "[s] (replaces the scenario's)");
+  sim_cmd->add_option("--noise", sim->noise, "Gaussian position noise sigma [rad] (replaces measurement.noise; 0: none)");
+  sim_cmd->add_option("--quantization", sim->quantization,
+                      "position quantum [rad] (replaces measurement.quantization; 0: none)");
+  sim_cmd->add_option("--outliers", sim->options.outlier_fraction, "share of samples with a spike")
       ->capture_default_str();
-  sim_cmd->add_option("--outlier-size", sim->noise.outlier_size, "spike [rad]")->capture_default_str();
-  sim_cmd->add_option("--seed", sim->noise.seed, "noise seed")->capture_default_str();
-  sim_cmd->add_flag("--with-velocity", sim->with_velocity, "log the true velocity as qdot");
+  sim_cmd->add_option("--outlier-size", sim->options.outlier_size, "spike [rad]")->capture_default_str();
+  sim_cmd->add_option("--seed", sim->options.seed, "the sensor's seed (default: that of the scenario's first replicate)");
+  sim_cmd->add_flag("--with-velocity", sim->options.with_velocity, "log the true velocity as qdot");
   sim_cmd->callback([sim] { run_simulate_log(*sim); });
 }
 

@@ -10,6 +10,7 @@
 #include "bench/commands.h"
 #include "bench/estimator_set.h"
 #include "bench/gain_tuner.h"
+#include "bench/identification_source.h"
 #include "bench/plant_registry.h"
 #include "bench/progress_bar.h"
 #include "bench/provenance.h"
@@ -31,11 +32,16 @@ struct RunOptions {
   std::string shard = "0/1";
   bool quiet = false;
   std::vector<std::string> gains;  ///< tuned-gains files, applied in order
+  std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
 };
 
 void run(const RunOptions& o) {
   nlohmann::json document = read_json_document(o.scenario);
   for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_document(file), file);
+  for (const std::string& text : o.identifications) {
+    const IdentificationUse use = parse_identification_use(text);
+    document = apply_identification(document, o.scenario, read_json_document(use.file), use);
+  }
   const Scenario scenario = parse_scenario(document, o.scenario);
   StudyOptions options;
   options.out_dir = o.out;
@@ -83,6 +89,10 @@ void add_run_commands(CLI::App& app) {
                       "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
                       "with its label")
       ->check(CLI::ExistingFile);
+  run_cmd->add_option("--identification", run_options->identifications,
+                      "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
+                      "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
+                      "`stobench identify` (docs/identification.md)");
   run_cmd->callback([run_options] { run(*run_options); });
 
   auto merge_dirs = std::make_shared<std::vector<std::string>>();

@@ -468,10 +468,15 @@ class JointFit {
   void simulation_error() {
     find_segments();
     if constexpr (requires { law_.stribeck_velocity; }) {
-      // The smoother cannot resolve a Stribeck dip shorter than its window; the equation error
-      // then drives Fs − Fc or vs to its bound, where the other has no gradient. The shooting
-      // fit sees the dip, so it starts from the initial guess for these two instead.
-      if (theta_[1] <= Law::kParameterLowerBounds[1] || theta_[2] <= 1.0001 * Law::kParameterLowerBounds[2]) {
+      // The smoother cannot resolve a Stribeck dip shorter than its window, and noisy
+      // accelerations blur it; the equation error then drives Fs − Fc or vs to its bound, or vs
+      // out of the range the shooting fit sees (below the sliding margin no sliding segment
+      // feels the dip; beyond the largest speed it is a constant that merges with Fc), where
+      // the other has no gradient. The shooting fit sees the dip, so it starts from the initial
+      // guess for these two instead.
+      const double vs = theta_[2];
+      if (theta_[1] <= Law::kParameterLowerBounds[1] || vs <= 1.0001 * Law::kParameterLowerBounds[2] ||
+          vs < o_.sliding_margin * v_max_ || vs > v_max_) {
         theta_[1] = 0.5 * theta_[0];
         theta_[2] = kStribeckVelocityStart * v_max_;
       }
@@ -600,6 +605,7 @@ class JointFit {
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
     result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
     result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
+    result_.f_plus.acceleration_bound = a_max;
     const double fp = result_.f_plus.total;
     const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
     result_.gains.push_back({"condition5", c5, check_condition5(c5.alpha, c5.lambda, fp, o_.q)});
@@ -754,7 +760,8 @@ nlohmann::json to_json(const Identification& id) {
                                   {"unknown_friction", j.f_plus.unknown_friction},
                                   {"velocity_mismatch", j.f_plus.velocity_mismatch},
                                   {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
-                                  {"at_estimate", j.f_plus.at_estimate}}},
+                                  {"at_estimate", j.f_plus.at_estimate},
+                                  {"acceleration_bound", j.f_plus.acceleration_bound}}},
                       {"gains", gains},
                       {"solver_stages", stages}});
   }

@@ -56,7 +56,7 @@ TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
   run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out});
   std::ifstream in(out);
   const nlohmann::json doc = nlohmann::json::parse(in);
-  EXPECT_EQ(doc["kind"], "friction_identification");
+  EXPECT_EQ(doc["schema"], "stobench/identification/v1");
   EXPECT_TRUE(doc["provenance"].contains("git_commit"));
   const nlohmann::json& joint = doc["results"]["joints"][0];
   // The paper's pendulum has Fc = 0.25 N m; σ = 1e-4 rad gives standard errors ~1e-4 N m, so
