@@ -21,11 +21,18 @@ echo "== a stick-slip run"
 "$stobench" stick-slip --out results/stick_slip
 "$python" bench/plot_figures.py results
 
-echo "== friction identification from a generated log"
-"$stobench" simulate-log stribeck_joint --duration 10 --noise 1e-4 --quantization 1e-4 --outliers 0.01 \
-  --outlier-size 0.02 --seed 2026 --out results/identification/log.csv
+echo "== friction identification: log -> identify -> gains -> observer run"
+"$stobench" simulate-log stribeck_joint --noise 1e-4 --quantization 1e-4 --outliers 0.01 --outlier-size 0.02 \
+  --out results/identification/log.csv
 "$stobench" identify results/identification/log.csv --model lugre_static --inertia 1 --out results/identification/id.json
 "$python" bench/plot_identification.py results/identification/id.json
+rm -rf "$build_dir/studies/identified_observers"
+"$stobench" run results/identification/observer_study.json --out "$build_dir/studies" --quiet \
+  --identification results/identification/id.json=sto_condition5 \
+  --identification results/identification/id.json=sto_levant:levant \
+  --identification results/identification/id.json=levant
+cp "$build_dir/studies/identified_observers/table.json" "$build_dir/studies/identified_observers/table.md" \
+  results/identification/
 
 # A study is run from scratch in build/studies (a rerun there would resume old cells); only its
 # table and figures are published.
