@@ -467,22 +467,52 @@ class JointFit {
 
   void simulation_error() {
     find_segments();
-    if constexpr (requires { law_.stribeck_velocity; }) {
+    if (stribeck_unresolved()) {
       // The smoother cannot resolve a Stribeck dip shorter than its window, and noisy
-      // accelerations blur it; the equation error then drives Fs − Fc or vs to its bound, or vs
-      // out of the range the shooting fit sees (below the sliding margin no sliding segment
-      // feels the dip; beyond the largest speed it is a constant that merges with Fc), where
-      // the other has no gradient. The shooting fit sees the dip, so it starts from the initial
-      // guess for these two instead.
-      const double vs = theta_[2];
-      if (theta_[1] <= Law::kParameterLowerBounds[1] || vs <= 1.0001 * Law::kParameterLowerBounds[2] ||
-          vs < o_.sliding_margin * v_max_ || vs > v_max_) {
-        theta_[1] = 0.5 * theta_[0];
-        theta_[2] = kStribeckVelocityStart * v_max_;
+      // accelerations blur it; the equation error then leaves Fs − Fc or vs where the shooting
+      // fit has no gradient for the other. The shooting fit sees the dip, so it starts from the
+      // initial guess for these two instead.
+      theta_[1] = 0.5 * theta_[0];
+      theta_[2] = kStribeckVelocityStart * v_max_;
+    }
+    const std::vector<std::array<double, 2>> initial_states = states_;
+    shooting_passes("");
+    if (stribeck_unresolved()) {
+      // Noisy accelerations also bias the equation error's J low (errors in the regressor), and
+      // from there the shooting fit can slide into the same valley. A second start from the
+      // initial guess (J as given); the fit whose position residuals are smaller is kept.
+      const std::array<double, L::kSize> first = theta_;
+      const std::vector<std::array<double, 2>> first_states = states_;
+      const ResidualStatistics first_residuals = result_.position_residuals;
+      const double first_scale = sim_scale_;
+      init_theta();
+      states_ = initial_states;
+      shooting_passes(", restart from the initial guess");
+      if (!(result_.position_residuals.robust_sigma < first_residuals.robust_sigma)) {
+        theta_ = first;
+        states_ = first_states;
+        result_.position_residuals = first_residuals;
+        sim_scale_ = first_scale;
       }
     }
+  }
+
+  /// A Stribeck dip the fit has not placed: Fs − Fc or vs at its bound, or vs out of the speeds
+  /// the sliding segments see (below the sliding margin no segment feels the dip; beyond the
+  /// largest speed it is a constant that merges with Fc).
+  bool stribeck_unresolved() const {
+    if constexpr (requires { law_.stribeck_velocity; }) {
+      const double vs = theta_[2];
+      return theta_[1] <= Law::kParameterLowerBounds[1] || vs <= 1.0001 * Law::kParameterLowerBounds[2] ||
+             vs < o_.sliding_margin * v_max_ || vs > v_max_;
+    } else {
+      return false;
+    }
+  }
+
+  void shooting_passes(const std::string& label) {
     std::vector<double> w(log_.samples(), 1.0);
-    // Three reweighted passes, the first weighed by the residuals of the equation-error start
+    // Three reweighted passes, the first weighed by the residuals of the starting point
     // (outliers stand out from the start, and plain least squares on them converges slowly).
     const int passes = o_.loss == RobustLoss::kNone ? 1 : 3;
     if (o_.loss != RobustLoss::kNone) {
@@ -494,7 +524,7 @@ class JointFit {
     for (int pass = 0; pass < passes; ++pass) {
       ceres::Problem problem;
       build_simulation_problem(problem, w);
-      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1), problem, o_));
+      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_));
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
       result_.position_residuals = statistics(r);

@@ -145,7 +145,7 @@ TEST(IdentificationSource, NJointFilesGiveArraysAndKnownInertiaIsNotReplaced) {
 }
 
 TEST(IdentificationSource, MalformedOrMismatchedFilesNameTheFileAndThePath) {
-  const IdentificationUse useuse_of("sto", "");
+  const IdentificationUse use = use_of("sto");
   struct Case {
     const char* what;
     nlohmann::json id;

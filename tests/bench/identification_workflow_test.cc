@@ -63,10 +63,14 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
       run_command(kBinary + " identify " + shell_quote(log) + " --model stribeck --out " + shell_quote(id));
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
 
-  // The observer's run: the same block and input, sampled every 0.1 ms, noise-free (the setting
-  // of the paper's Theorems 1 and 2), for 4 s.
+  // The observer's run: the same block and input, noise-free (the setting of the paper's
+  // Theorems 1 and 2), for 4 s, sampled every 0.1 ms and every 0.01 ms.
   nlohmann::json study = stribeck_block_scenario();
   study["sampling"] = {{"delta", 1e-4}, {"duration", 4.0}};
+  study["sweep"] = {{"sampling.delta", {1e-4, 1e-5}}};
+  // 1.2 % of the largest speed (1.65 rad/s): the stick-slip events (q̈ jumps by up to Fs/J)
+  // kick the discrete observer by tens of δ·α.
+  study["metrics"] = {{"velocity_band", 0.02}, {"position_band", 1e-4}};
   study.erase("measurement");
   const fs::path study_file = dir / "study.json";
   write_json(study_file, study);
@@ -84,15 +88,23 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
   EXPECT_EQ(sto["model"]["mismatch"]["inertia"], file["parameters"]["inertia"]["value"]);
   EXPECT_EQ(ran["identification"][0]["condition5_margin"], file["gains"][0]["condition5"]["margin"]);
 
-  // Converged: the velocity error enters the default band of 5e-3 rad/s and stays there for the
-  // last 10 % of the run at least. Theorem 2 bounds it by γ2 δ once converged; at δ = 1e-4 and
-  // α ≈ 3 f+ ≈ 5 rad/s² a step moves x̂2 by α δ = 5e-4, a tenth of the band.
+  // Converged (Theorem 1: the injection dominates every unknown term bounded by f+) at both δ:
+  // the velocity error enters the band and stays there for the last 10 % of the run at least;
+  // and Theorem 2: once converged |e2| <= γ2 δ, first order, so a tenth of δ gives about a tenth
+  // of the largest error (band [1/20, 1/5], as friction_identification_test.cc).
   const nlohmann::json table = read_json(dir / "out" / "identified_block" / "table.json");
-  ASSERT_EQ(table["rows"].size(), 1u);
-  const nlohmann::json& row = table["rows"][0];
-  EXPECT_EQ(row["estimator"], "sto_id");
-  EXPECT_EQ(row["converged_fraction"], 1.0) << row.dump(1);
-  EXPECT_LT(row["velocity"]["max_after_convergence"]["median"].get<double>(), 5e-3);
+  ASSERT_EQ(table["rows"].size(), 2u);
+  double max_error[2] = {0.0, 0.0};
+  for (int g = 0; g < 2; ++g) {
+    const nlohmann::json& row = table["rows"][g];
+    EXPECT_EQ(row["estimator"], "sto_id");
+    ASSERT_EQ(row["converged_fraction"], 1.0) << row.dump(1);
+    max_error[g] = row["velocity"]["max_after_convergence"]["median"].get<double>();
+  }
+  RecordProperty("velocity_error_after_convergence", std::to_string(max_error[0]) + " at 1e-4, " +
+                                                         std::to_string(max_error[1]) + " at 1e-5");
+  EXPECT_GT(max_error[1] / max_error[0], 0.05);
+  EXPECT_LT(max_error[1] / max_error[0], 0.2);
   fs::remove_all(dir);
 }
 
