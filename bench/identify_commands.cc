@@ -46,7 +46,7 @@ void print_summary(const Identification& id, const MotionLog& log) {
                 f.velocity_range, id.options.k_sigma, f.at_estimate);
     std::printf("        unknown friction %.4g + velocity mismatch %.4g + nominal uncertainty %.4g\n",
                 f.unknown_friction, f.velocity_mismatch, f.nominal_uncertainty);
-    std::printf("   largest |qddot| in the log %.4g (the L of Levant's differentiator, which has no model)\n",
+    std::printf("   largest |qddot| along the log by the identified model %.4g (the L of Levant's differentiator)\n",
                 f.acceleration_bound);
     for (const GainRecommendation& g : j.gains) {
       std::printf("   gains (%s): alpha = %.6g, lambda = %.6g; condition (5) with q = %g %s (margin %+.3f)\n",

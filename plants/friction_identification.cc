@@ -628,6 +628,22 @@ class JointFit {
     return f;
   }
 
+  /// The largest |q̈| along the log by the identified model, |u − P(v) − G sin y − c| / J with
+  /// the input held on either side of t_k: the smoothed v enters only P, so the sensor noise
+  /// barely moves it, unlike the smoother's own q̈ (noise amplified by 1/h²). At v = 0 the dry
+  /// force is 0 (the exact sign), so a stuck joint counts |u| / J, more than its q̈ = 0.
+  double model_acceleration_bound() const {
+    using std::sin;
+    const long m = o_.smoother_half_width, n = log_.samples();
+    const Law friction = law_.with_parameters(theta_.data());
+    double bound = 0.0;
+    for (long k = std::max(m, 1L); k < n - m; ++k) {
+      const double rest = friction.force(v_[k]) + theta_[L::kGravity] * sin(y_[k]) + theta_[L::kOffset];
+      for (double u : {u_[k - 1], u_[k]}) bound = std::max(bound, std::abs(u - rest) / theta_[L::kInertia]);
+    }
+    return bound;
+  }
+
   void f_plus_and_gains() {
     const long m = o_.smoother_half_width, n = log_.samples();
     double a_max = 0.0;
@@ -635,7 +651,7 @@ class JointFit {
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
     result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
     result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
-    result_.f_plus.acceleration_bound = a_max;
+    result_.f_plus.acceleration_bound = model_acceleration_bound();
     const double fp = result_.f_plus.total;
     const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
     result_.gains.push_back({"condition5", c5, check_condition5(c5.alpha, c5.lambda, fp, o_.q)});

@@ -102,8 +102,8 @@ struct FPlusBound {
   double nominal_uncertainty = 0.0;   ///< k σ of G, c and J in the observer's model
   double total = 0.0;
   double at_estimate = 0.0;           ///< the same bound at the estimate itself (no margin)
-  /// max |q̈| over the log (the smoother's): the Lipschitz bound L a model-free differentiator
-  /// (Levant 1998) needs, since for it all of q̈ is unknown.
+  /// max |q̈| along the log by the identified model: the Lipschitz bound L a model-free
+  /// differentiator (Levant 1998) needs, since for it all of q̈ is unknown.
   double acceleration_bound = 0.0;
 };
 
