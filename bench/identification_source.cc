@@ -159,7 +159,7 @@ nlohmann::json apply_to_observer(nlohmann::json& estimator, const std::string& e
   return record;
 }
 
-/// Levant's differentiator at `estimator` gets L = the log's largest |q̈| per joint.
+/// Levant's differentiator at `estimator` gets L = the largest |q̈| along the log, per joint.
 nlohmann::json apply_to_differentiator(nlohmann::json& estimator, const IdentifiedModel& m, const std::string& label) {
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
     if (!(m.joints[j].acceleration_bound > 0.0)) {

@@ -12,8 +12,8 @@
 //           model.mismatch.friction and, when J was fitted and the plant has one joint, J to
 //           model.mismatch.inertia (plants/nominal_model.h, bench/plant_registry.h).
 // For a levant estimator (Levant's differentiator, no model): lipschitz_bound_j = the largest
-// |q̈| of the log (the file's acceleration_bound), since it must bound all of q̈, not only the
-// part a model does not know.
+// |q̈| along the log by the identified model (the file's acceleration_bound), since it must bound
+// all of q̈, not only the part a model does not know.
 // The scenario's gravity or spring term stays the plant's own (the identified G sin q + c is
 // reported in the file; a spring is not G sin q). What was applied, with the condition-(5)
 // margins, is recorded in the scenario's "identification" list, so the study's table says where
