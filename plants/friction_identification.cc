@@ -467,17 +467,52 @@ class JointFit {
 
   void simulation_error() {
     find_segments();
-    if constexpr (requires { law_.stribeck_velocity; }) {
-      // The smoother cannot resolve a Stribeck dip shorter than its window; the equation error
-      // then drives Fs − Fc or vs to its bound, where the other has no gradient. The shooting
-      // fit sees the dip, so it starts from the initial guess for these two instead.
-      if (theta_[1] <= Law::kParameterLowerBounds[1] || theta_[2] <= 1.0001 * Law::kParameterLowerBounds[2]) {
-        theta_[1] = 0.5 * theta_[0];
-        theta_[2] = kStribeckVelocityStart * v_max_;
+    if (stribeck_unresolved()) {
+      // The smoother cannot resolve a Stribeck dip shorter than its window, and noisy
+      // accelerations blur it; the equation error then leaves Fs − Fc or vs where the shooting
+      // fit has no gradient for the other. The shooting fit sees the dip, so it starts from the
+      // initial guess for these two instead.
+      theta_[1] = 0.5 * theta_[0];
+      theta_[2] = kStribeckVelocityStart * v_max_;
+    }
+    const std::vector<std::array<double, 2>> initial_states = states_;
+    shooting_passes("");
+    if (stribeck_unresolved()) {
+      // Noisy accelerations also bias the equation error's J low (errors in the regressor), and
+      // from there the shooting fit can slide into the same valley. A second start from the
+      // initial guess (J as given); the fit whose position residuals are smaller is kept.
+      const std::array<double, L::kSize> first = theta_;
+      const std::vector<std::array<double, 2>> first_states = states_;
+      const ResidualStatistics first_residuals = result_.position_residuals;
+      const double first_scale = sim_scale_;
+      init_theta();
+      states_ = initial_states;
+      shooting_passes(", restart from the initial guess");
+      if (!(result_.position_residuals.robust_sigma < first_residuals.robust_sigma)) {
+        theta_ = first;
+        states_ = first_states;
+        result_.position_residuals = first_residuals;
+        sim_scale_ = first_scale;
       }
     }
+  }
+
+  /// A Stribeck dip the fit has not placed: Fs − Fc or vs at its bound, or vs out of the speeds
+  /// the sliding segments see (below the sliding margin no segment feels the dip; beyond the
+  /// largest speed it is a constant that merges with Fc).
+  bool stribeck_unresolved() const {
+    if constexpr (requires { law_.stribeck_velocity; }) {
+      const double vs = theta_[2];
+      return theta_[1] <= Law::kParameterLowerBounds[1] || vs <= 1.0001 * Law::kParameterLowerBounds[2] ||
+             vs < o_.sliding_margin * v_max_ || vs > v_max_;
+    } else {
+      return false;
+    }
+  }
+
+  void shooting_passes(const std::string& label) {
     std::vector<double> w(log_.samples(), 1.0);
-    // Three reweighted passes, the first weighed by the residuals of the equation-error start
+    // Three reweighted passes, the first weighed by the residuals of the starting point
     // (outliers stand out from the start, and plain least squares on them converges slowly).
     const int passes = o_.loss == RobustLoss::kNone ? 1 : 3;
     if (o_.loss != RobustLoss::kNone) {
@@ -489,7 +524,7 @@ class JointFit {
     for (int pass = 0; pass < passes; ++pass) {
       ceres::Problem problem;
       build_simulation_problem(problem, w);
-      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1), problem, o_));
+      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_));
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
       result_.position_residuals = statistics(r);
@@ -593,6 +628,22 @@ class JointFit {
     return f;
   }
 
+  /// The largest |q̈| along the log by the identified model, |u − P(v) − G sin y − c| / J with
+  /// the input held on either side of t_k: the smoothed v enters only P, so the sensor noise
+  /// barely moves it, unlike the smoother's own q̈ (noise amplified by 1/h²). At v = 0 the dry
+  /// force is 0 (the exact sign), so a stuck joint counts |u| / J, more than its q̈ = 0.
+  double model_acceleration_bound() const {
+    using std::sin;
+    const long m = o_.smoother_half_width, n = log_.samples();
+    const Law friction = law_.with_parameters(theta_.data());
+    double bound = 0.0;
+    for (long k = std::max(m, 1L); k < n - m; ++k) {
+      const double rest = friction.force(v_[k]) + theta_[L::kGravity] * sin(y_[k]) + theta_[L::kOffset];
+      for (double u : {u_[k - 1], u_[k]}) bound = std::max(bound, std::abs(u - rest) / theta_[L::kInertia]);
+    }
+    return bound;
+  }
+
   void f_plus_and_gains() {
     const long m = o_.smoother_half_width, n = log_.samples();
     double a_max = 0.0;
@@ -600,6 +651,7 @@ class JointFit {
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
     result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
     result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
+    result_.f_plus.acceleration_bound = model_acceleration_bound();
     const double fp = result_.f_plus.total;
     const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
     result_.gains.push_back({"condition5", c5, check_condition5(c5.alpha, c5.lambda, fp, o_.q)});
@@ -754,7 +806,8 @@ nlohmann::json to_json(const Identification& id) {
                                   {"unknown_friction", j.f_plus.unknown_friction},
                                   {"velocity_mismatch", j.f_plus.velocity_mismatch},
                                   {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
-                                  {"at_estimate", j.f_plus.at_estimate}}},
+                                  {"at_estimate", j.f_plus.at_estimate},
+                                  {"acceleration_bound", j.f_plus.acceleration_bound}}},
                       {"gains", gains},
                       {"solver_stages", stages}});
   }
