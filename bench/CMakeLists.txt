@@ -44,6 +44,6 @@ target_link_libraries(stobench PRIVATE bench_core identification CLI11::CLI11)
 # scripts/bench.sh runs them and renders results/bench/ with `stobench bench-report`.
 if(STOBENCH_BUILD_BENCHMARKS)
   add_executable(stobench_benchmarks benchmark_main.cc benchmark_inputs.cc simulation_benchmark.cc
-                 step_cost_benchmark.cc)
+                 step_cost_benchmark.cc step_cost_baselines_benchmark.cc)
   target_link_libraries(stobench_benchmarks PRIVATE bench_core benchmark::benchmark)
 endif()

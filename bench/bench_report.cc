@@ -114,6 +114,18 @@ std::vector<PerformanceTarget> evaluate_targets(const std::vector<BenchmarkRow>&
     targets.push_back({"STO cost per coordinate at n = 12 / at n = 1, " + disc,
                        ns("StepCost/sto_" + disc + "_n12") / 12.0 / ns("StepCost/sto_" + disc + "_n1"), 0.4});
   }
+  // The baselines against their floors: Luenberger and high-gain within 1.5×, the EKF within
+  // 1.2× of the scalar 2-state filter (at n = 1: for n > 1 the filter's covariance is a full
+  // 2n × 2n matrix, the floor n scalar filters, a different algorithm, reported but not a target).
+  for (const char* name : {"luenberger", "high_gain"}) {
+    const std::string b(name);
+    targets.push_back({b + " step, n = 1 (paper's model), / floor", ratio("StepCost/" + b + "_paper_n1"), 1.5});
+    for (const char* n : {"1", "2", "6", "12"}) {
+      targets.push_back({b + " step, n = " + n + ", / floor", ratio("StepCost/" + b + "_n" + n), 1.5});
+    }
+  }
+  targets.push_back({"ekf step, n = 1 (paper's model), / scalar floor", ratio("StepCost/ekf_paper_n1"), 1.2});
+  targets.push_back({"ekf step, n = 1, / scalar floor", ratio("StepCost/ekf_n1"), 1.2});
   for (const char* d : {"explicit_euler", "semi_implicit", "implicit"}) {
     const std::string disc(d);
     targets.push_back({"STO run (truth + sampling + observer), " + disc + ", / floor loop with the same plant",

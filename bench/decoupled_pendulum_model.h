@@ -24,10 +24,13 @@ class DecoupledPendulumModel {
       : inertia_(p.inertia), gravity_torque_(0.5 * p.mass * p.gravity * p.length), viscous_(p.joint_friction.viscous) {}
 
   /// The order of operations is PlantNominalModel's (u − G, − viscous, then ÷ J), so the floors
-  /// in bench/step_floors.h reproduce it bit for bit.
-  V acceleration(double /*t*/, const V& q, const V& qdot, const V& u) const {
-    V a;
-    for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * std::sin(q[j]) - viscous_ * qdot[j]) / inertia_;
+  /// in bench/step_floors.h reproduce it bit for bit. T is double, or ceres::Jet for the EKF's
+  /// Jacobian (sin found by argument-dependent lookup).
+  template <typename T>
+  Vec<N, T> acceleration(double /*t*/, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {
+    using std::sin;
+    Vec<N, T> a;
+    for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * sin(q[j]) - viscous_ * qdot[j]) / inertia_;
     return a;
   }
 

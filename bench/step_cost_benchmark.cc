@@ -1,56 +1,15 @@
-// The cost of one estimator step, against its floor (bench/step_floors.h), for n = 1, 2, 6, 12
-// and each discretization of the super-twisting observer. One benchmark iteration runs the
-// estimator over the whole StepWindow (bench/benchmark_inputs.h) from a reset; the counters give
-// the steps per iteration, so `stobench bench-report` turns the time into ns per step. The label
-// names the floor a row is compared with.
+// The cost of one super-twisting observer step, against its floor (bench/step_floors.h), for
+// n = 1, 2, 6, 12 and each discretization (the fixture: bench/step_cost_fixture.h). The baselines
+// are in bench/step_cost_baselines_benchmark.cc.
 
-#include <benchmark/benchmark.h>
-
-#include <optional>
-#include <string>
-
-#include "bench/benchmark_inputs.h"
 #include "bench/decoupled_pendulum_model.h"
 #include "bench/paper_example.h"
+#include "bench/step_cost_fixture.h"
 #include "bench/step_floors.h"
 #include "estimators/super_twisting_observer.h"
 
 namespace stobench {
 namespace {
-
-/// A Case names a stepper type (an Estimator or a floor: reset(x0), step(sample)), how to build
-/// it, and the floor it is compared with (empty for a floor).
-template <class Case>
-class StepCost : public benchmark::Fixture {
- public:
-  static constexpr int kDim = Case::kDim;
-
-  void SetUp(const benchmark::State&) override {
-    window_ = &paper_step_window<kDim>();
-    stepper_.emplace(Case::make());
-  }
-  void TearDown(const benchmark::State&) override { stepper_.reset(); }
-
-  void run(benchmark::State& state) {
-    auto& stepper = *stepper_;
-    for (auto _ : state) {
-      stepper.reset(window_->x0);
-      for (const Sample<kDim>& s : window_->samples) {
-        stepper.step(s);
-        benchmark::DoNotOptimize(stepper);
-      }
-    }
-    const double steps = static_cast<double>(window_->samples.size());
-    state.counters["n"] = kDim;
-    state.counters["steps"] = steps;
-    state.counters["steps_per_second"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
-    if (*Case::kFloor) state.SetLabel(std::string("floor=StepCost/") + Case::kFloor);
-  }
-
- private:
-  const StepWindow<kDim>* window_ = nullptr;
-  std::optional<decltype(Case::make())> stepper_;
-};
 
 const SuperTwistingFloorGains kFloorGains{};  // const: std::expm1 is not constexpr
 

@@ -15,7 +15,8 @@
 
 namespace stobench {
 
-/// The super-twisting observer's scalar gains, δ and the injection filter's gain 1 − e^{−δ/τ}.
+/// The super-twisting observer's scalar gains, δ and the injection filter's gain 1 − e^{−δ/τ}
+/// (the paper's example: α = 20, λ = 17, δ = 1e-5 s, τ = 0.01 s).
 struct SuperTwistingFloorGains {
   double alpha = 20.0;
   double lambda = 17.0;
@@ -23,8 +24,9 @@ struct SuperTwistingFloorGains {
   double filter_gain = -std::expm1(-1e-5 / 0.01);
 };
 
-/// Fields and the model shared by the three super-twisting floors.
-template <int N>
+/// Fields and the model shared by the three super-twisting floors. Without the model (f = 0)
+/// the explicit floor is the floor of Levant's differentiator (estimators/levant_differentiator.h).
+template <int N, bool kWithModel = true>
 class SuperTwistingFloorState {
  public:
   static constexpr int kDim = N;
@@ -41,8 +43,8 @@ class SuperTwistingFloorState {
     stepped_ = false;
   }
 
-  double z1(int j) const { return z1_[j]; }
-  double z2(int j) const { return z2_[j]; }
+  double q(int j) const { return z1_[j]; }
+  double qdot(int j) const { return z2_[j]; }
   double injection(int j) const { return injection_[j]; }
 
  protected:
@@ -50,7 +52,10 @@ class SuperTwistingFloorState {
   /// step evaluating f at one q for several q̇ (the implicit iteration) computes sin q once.
   double torque(double q, double u) const { return u - gravity_torque_ * std::sin(q); }
   double f_from_torque(double torque, double qdot) const { return (torque - viscous_ * qdot) / inertia_; }
-  double f(double q, double qdot, double u) const { return f_from_torque(torque(q, u), qdot); }
+  double f(double q, double qdot, double u) const {
+    if constexpr (!kWithModel) return 0.0;
+    return f_from_torque(torque(q, u), qdot);
+  }
 
   static double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
@@ -87,9 +92,9 @@ class SuperTwistingFloorState {
 };
 
 /// The paper's explicit Euler form (9): the increment computed at t_k is applied at t_{k+1}.
-template <int N>
-class SuperTwistingExplicitFloor : public SuperTwistingFloorState<N> {
-  using Base = SuperTwistingFloorState<N>;
+template <int N, bool kWithModel = true>
+class SuperTwistingExplicitFloor : public SuperTwistingFloorState<N, kWithModel> {
+  using Base = SuperTwistingFloorState<N, kWithModel>;
 
  public:
   using Base::Base;
@@ -171,5 +176,9 @@ class SuperTwistingImplicitFloor : public SuperTwistingFloorState<N> {
     this->stepped_ = true;
   }
 };
+
+/// Levant's differentiator: the explicit form (9) with f = 0.
+template <int N>
+using LevantFloor = SuperTwistingExplicitFloor<N, false>;
 
 }  // namespace stobench
