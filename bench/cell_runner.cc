@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <type_traits>
 #include <variant>
 
@@ -13,12 +15,29 @@
 namespace stobench {
 namespace {
 
+/// The total variation ratio of total_variation_ratio, on signals read by index (no copies).
+template <class Truth, class Estimated>
+double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimate, std::size_t from) {
+  double tv_truth = 0.0, tv_estimate = 0.0;
+  for (std::size_t k = from + 1; k < size; ++k) {
+    tv_truth += std::abs(truth(k) - truth(k - 1));
+    tv_estimate += std::abs(estimate(k) - estimate(k - 1));
+  }
+  if (tv_truth == 0.0) return tv_estimate == 0.0 ? 1.0 : std::numeric_limits<double>::infinity();
+  return tv_estimate / tv_truth;
+}
+
 template <int N>
 EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
                           const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
-                          double elapsed_ns) {
+                          double elapsed_ns, CellWorkspace& workspace) {
   const std::size_t n = samples.size();
-  std::vector<double> t(n), e1(n), e2(n);
+  std::vector<double>& t = workspace.t;
+  std::vector<double>& e1 = workspace.e1;
+  std::vector<double>& e2 = workspace.e2;
+  t.resize(n);
+  e1.resize(n);
+  e2.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     t[k] = samples[k].t;
     e1[k] = (truth[k].q - estimates[k].q).cwiseAbs().maxCoeff();
@@ -34,18 +53,28 @@ EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const st
   }
   double ratio_sum = 0.0;
   for (int j = 0; j < N; ++j) {
-    std::vector<double> v(n), v_hat(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      v[k] = truth[k].qdot[j];
-      v_hat[k] = estimates[k].qdot[j];
-    }
-    ratio_sum += total_variation_ratio(v, v_hat, from);
+    ratio_sum += total_variation_ratio_of(
+        n, [&](std::size_t k) { return truth[k].qdot[j]; }, [&](std::size_t k) { return estimates[k].qdot[j]; }, from);
   }
   out.chattering = ratio_sum / N;
   out.steps = static_cast<long>(n);
   out.ns_per_step = elapsed_ns / static_cast<double>(n);
   return out;
 }
+
+/// A worker's buffers for plants of N coordinates (CellWorkspace::buffers).
+template <int N>
+struct TypedBuffers {
+  std::vector<Sample<N>> samples;
+  std::vector<Estimate<N>> estimates;
+};
+
+/// What every estimator of a cell is fed when the controller sees the true state.
+template <int N>
+struct TrueStateRun {
+  const std::vector<Sample<N>>* samples;
+  const std::vector<Estimate<N>>* truth;
+};
 
 template <int N>
 Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) {
@@ -55,7 +84,8 @@ Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) 
 }
 
 template <class Plant, class Controller>
-CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& controller, std::uint64_t seed) {
+CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& controller, int grid_index,
+                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace) {
   constexpr int N = Plant::kDim;
   using Model = PlantNominalModel<ModelPlantOf<Plant>>;
   using Clock = std::chrono::steady_clock;
@@ -65,26 +95,49 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
   SamplingOptions sampling = c.sampling;
   sampling.sensor.seed = seed;
   CellResult cell;
-  std::optional<SampledRun<N>> shared;
-  if (c.feedback == ControllerFeedback::kTrueState) shared = simulate_sampled(plant, controller, x0, sampling);
+  TypedBuffers<N>& buffers = workspace.buffers<TypedBuffers<N>>();
+  std::optional<TrueStateRun<N>> shared;
+  std::optional<SampledRun<N>> own_run;
+  std::shared_ptr<const SampledRun<N>> grid_run;
+  if (c.feedback == ControllerFeedback::kTrueState) {
+    if (truth_cache && sampling.sensor.jitter_fraction == 0.0) {
+      // Without jitter the seed drives only the sensor (the input disturbance is deterministic),
+      // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
+      // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
+      // the samples simulate_sampled would give with this seed.
+      grid_run = truth_cache->get<SampledRun<N>>(grid_index, [&] { return simulate_sampled(plant, controller, x0, sampling); });
+      Sensor<N> sensor(sampling.sensor);
+      buffers.samples.resize(grid_run->samples.size());
+      for (std::size_t k = 0; k < grid_run->samples.size(); ++k) {
+        const Sample<N>& s = grid_run->samples[k];
+        buffers.samples[k] = {s.t, sensor.measure(grid_run->sample_instants[k], grid_run->truth[k].q), s.u};
+      }
+      shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth};
+    } else {
+      own_run = simulate_sampled(plant, controller, x0, sampling);
+      shared = TrueStateRun<N>{&own_run->samples, &own_run->truth};
+    }
+  }
   for (const EstimatorSpec& spec : c.estimators) {
     AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, model_of(plant, spec), sampling.delta, spec.path);
     std::visit(
         [&](auto& e) {
           if (shared) {
-            std::vector<Estimate<N>> estimates(shared->samples.size());
-            e.reset(initial_estimate(spec, shared->samples.front()));
+            const std::vector<Sample<N>>& samples = *shared->samples;
+            std::vector<Estimate<N>>& estimates = buffers.estimates;
+            estimates.resize(samples.size());
+            e.reset(initial_estimate(spec, samples.front()));
             const auto start = Clock::now();
-            for (std::size_t k = 0; k < shared->samples.size(); ++k) estimates[k] = e.step(shared->samples[k]);
+            for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
             const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-            cell.estimators.push_back(evaluate<N>(spec, c, shared->samples, shared->truth, estimates, ns));
+            cell.estimators.push_back(evaluate<N>(spec, c, samples, *shared->truth, estimates, ns, workspace));
           } else {
             Estimate<N> xhat0;
             if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
             const auto start = Clock::now();
             SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
             const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-            cell.estimators.push_back(evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns));
+            cell.estimators.push_back(evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace));
           }
         },
         estimator);
@@ -95,18 +148,17 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
 }  // namespace
 
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
-  double tv_truth = 0.0, tv_estimate = 0.0;
-  for (std::size_t k = from + 1; k < truth.size(); ++k) {
-    tv_truth += std::abs(truth[k] - truth[k - 1]);
-    tv_estimate += std::abs(estimate[k] - estimate[k - 1]);
-  }
-  if (tv_truth == 0.0) return tv_estimate == 0.0 ? 1.0 : std::numeric_limits<double>::infinity();
-  return tv_estimate / tv_truth;
+  return total_variation_ratio_of(
+      truth.size(), [&](std::size_t k) { return truth[k]; }, [&](std::size_t k) { return estimate[k]; }, from);
 }
 
-CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed) {
+CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,
+                    CellWorkspace* workspace) {
+  CellWorkspace local;
+  CellWorkspace& w = workspace ? *workspace : local;
   CellResult cell = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
-    return run_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), seed);
+    return run_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index, seed,
+                     truth_cache, w);
   });
   cell.grid_index = grid_index;
   cell.replicate = replicate;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench/case_spec.h"
+#include "bench/cell_workspace.h"
 #include "bench/error_metrics.h"
 
 namespace stobench {
@@ -30,7 +31,10 @@ struct CellResult {
   std::vector<EstimatorOutcome> estimators;
 };
 
-CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed);
+/// truth_cache (shared by the cells of one study) and workspace (one per thread) are optional:
+/// the result is the same without them, only slower (bench/cell_workspace.h).
+CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
+                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
 
 /// The chattering measure of EstimatorOutcome on one coordinate's signals, from index `from`.
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from);

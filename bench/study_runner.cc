@@ -115,14 +115,19 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;
   std::mutex error_mutex;
+  // The replicates of a grid point share its truth when the seed does not change it; each worker
+  // keeps its buffers from cell to cell (bench/cell_workspace.h).
+  TruthCache truth_cache(static_cast<std::size_t>(threads) + 1);
   const auto worker = [&] {
+    CellWorkspace workspace;
     for (;;) {
       if (failed.load() || (options.stop && options.stop->load())) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= tasks.size()) return;
       const Task t = tasks[i];
       try {
-        const CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate));
+        const CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
+                                         &truth_cache, &workspace);
         write_file_atomically(cell_file(dir, t.grid, t.replicate), to_json(cell).dump() + "\n");
         ++finished;
         progress.advance();

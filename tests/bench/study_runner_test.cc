@@ -105,6 +105,29 @@ TEST(RunCell, NoisyReplicatesDifferAndTheSameSeedRepeatsExactly) {
   EXPECT_EQ(metrics_of(run_cell(quiet, 0, 0, 7)), metrics_of(run_cell(quiet, 0, 0, 8)));
 }
 
+// Without jitter the seed drives only the sensor, so the replicates of a grid point share its
+// truth (TruthCache) and a worker reuses its buffers (CellWorkspace): the cells must be exactly
+// those computed from scratch, for noise, quantization, a delay and a disturbance, whatever the
+// order the cells come in (grid points interleaved, a seed repeated, a buffer reused by another
+// grid point's longer or shorter run).
+TEST(RunCell, SharedTruthAndReusedBuffersGiveTheCellsComputedFromScratch) {
+  nlohmann::json j = noisy_study("shared_truth");
+  j["measurement"].erase("jitter");
+  j["estimators"].push_back({{"name", "kalman"}, {"params", {{"noise_density", 1e3}, {"measurement_variance", 1e-8}}}});
+  const Scenario s = parse_scenario(j, "inline");
+  const std::vector<CaseSpec> cases = {parse_case(s.grid[0].scenario, "inline"), parse_case(s.grid[1].scenario, "inline")};
+  TruthCache cache(1);  // smaller than the grid: an evicted grid point is simulated again
+  CellWorkspace workspace;
+  const std::vector<std::pair<int, std::uint64_t>> order = {{0, 7}, {0, 8}, {1, 7}, {0, 9}, {1, 8}, {0, 7}};
+  for (const auto& [g, seed] : order) {
+    EXPECT_EQ(metrics_of(run_cell(cases[g], g, 0, seed, &cache, &workspace)), metrics_of(run_cell(cases[g], g, 0, seed)))
+        << "grid point " << g << ", seed " << seed;
+  }
+  // The noise is still the seed's: two seeds of one grid point differ.
+  EXPECT_NE(metrics_of(run_cell(cases[0], 0, 0, 7, &cache, &workspace)),
+            metrics_of(run_cell(cases[0], 0, 0, 8, &cache, &workspace)));
+}
+
 TEST(RunCell, EveryPlantLawAndControllerRuns) {
   struct Variant {
     nlohmann::json plant, controller;
