@@ -140,12 +140,14 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   /// φ(x, u): one RK4 step of length δ from time t with u held, on any scalar T.
   template <typename T>
   Vec<kStateDim, T> transition(double t, const Vec<kStateDim, T>& x, const V& u) const {
+    // The RK4 weights multiply as plain doubles: a Jet times a constant Jet would compute the
+    // same products plus zero tangent terms (c v + 0 a), twice the work for the same result.
     const double h = delta_;
     const Vec<kStateDim, T> k1 = derivative<T>(t, x, u);
-    const Vec<kStateDim, T> k2 = derivative<T>(t + 0.5 * h, (x + T(0.5 * h) * k1).eval(), u);
-    const Vec<kStateDim, T> k3 = derivative<T>(t + 0.5 * h, (x + T(0.5 * h) * k2).eval(), u);
-    const Vec<kStateDim, T> k4 = derivative<T>(t + h, (x + T(h) * k3).eval(), u);
-    return x + T(h / 6.0) * (k1 + T(2) * k2 + T(2) * k3 + k4);
+    const Vec<kStateDim, T> k2 = derivative<T>(t + 0.5 * h, (x + (0.5 * h) * k1).eval(), u);
+    const Vec<kStateDim, T> k3 = derivative<T>(t + 0.5 * h, (x + (0.5 * h) * k2).eval(), u);
+    const Vec<kStateDim, T> k4 = derivative<T>(t + h, (x + h * k3).eval(), u);
+    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
 
   /// x̂(t_k) from the last update (propagate does not change it).
