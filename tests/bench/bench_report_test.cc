@@ -95,6 +95,32 @@ TEST(BenchReport, TargetsUseRatiosAndPerCoordinateCost) {
   EXPECT_NE(render_benchmark_report(doc, "f.json").find("not measured"), std::string::npos);
 }
 
+TEST(BenchReport, BaselineTargetsAreRatiosToTheirFloors) {
+  // EKF on the paper's model at 30 ns against a 25 ns floor: 1.2, exactly at its limit;
+  // high-gain at n = 12: 160 against 100 ns, 1.6, over its 1.5.
+  const nlohmann::json doc = {
+      {"benchmarks",
+       {entry("StepCost/ekf_paper_n1", 30.0, "ns", 1, 1, "StepCost/floor_ekf_n1"),
+        entry("StepCost/floor_ekf_n1", 25.0, "ns", 1, 1),
+        entry("StepCost/high_gain_n12", 160.0, "ns", 1, 12, "StepCost/floor_high_gain_n12"),
+        entry("StepCost/floor_high_gain_n12", 100.0, "ns", 1, 12)}}};
+  int checked = 0;
+  for (const PerformanceTarget& t : evaluate_targets(read_benchmark_rows(doc, "f.json"))) {
+    if (t.description == "ekf step, n = 1 (paper's model), / scalar floor") {
+      EXPECT_DOUBLE_EQ(t.value, 1.2);
+      EXPECT_DOUBLE_EQ(t.limit, 1.2);
+      ++checked;
+    } else if (t.description == "high_gain step, n = 12, / floor") {
+      EXPECT_DOUBLE_EQ(t.value, 1.6);
+      EXPECT_GT(t.value, t.limit);
+      ++checked;
+    } else if (t.description.rfind("luenberger", 0) == 0) {
+      EXPECT_TRUE(std::isnan(t.value)) << t.description;  // not in the document: not measured
+    }
+  }
+  EXPECT_EQ(checked, 2);
+}
+
 TEST(BenchReport, RejectsAFileWithoutStepCountsNamingThePath) {
   nlohmann::json doc = {{"benchmarks", {entry("StepCost/x_n1", 30.0, "ns", 1, 1)}}};
   doc["benchmarks"][0].erase("steps");
