@@ -229,7 +229,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
       // The scheme's options are not gains: they pass through a rule unchanged.
       nlohmann::json rule = spec.params;
       nlohmann::json scheme = nlohmann::json::object();
-      for (const char* key : {"discretization", "injection_time_constant"}) {
+      for (const std::string& key : scheme_option_keys(spec.name)) {
         if (rule.contains(key)) {
           scheme[key] = rule[key];
           rule.erase(key);

@@ -59,6 +59,13 @@ std::vector<std::string> parse_estimator_list(std::string_view comma_separated);
 /// Throws a JsonInputError at path for an unknown name, with a "did you mean".
 void require_known_estimator(std::string_view name, const std::string& path);
 
+/// The params keys that choose estimator `name`'s discrete scheme, not its gains (none for the others).
+inline std::vector<std::string> scheme_option_keys(std::string_view name) {
+  if (name == "super_twisting") return {"discretization", "injection_time_constant"};
+  if (name == "levant") return {"discretization"};
+  return {};
+}
+
 namespace detail {
 
 template <int N>
@@ -66,14 +73,17 @@ Vec<N> read_vec(JsonObjectReader& p, const char* key) {
   return vec_from_json<N>(p.required(key), p.child_path(key));
 }
 
-/// The optional "discretization" (super_twisting_step.h; default the paper's explicit_euler) and
-/// "injection_time_constant" of the super-twisting schemes.
-inline SuperTwistingOptions read_super_twisting_options(JsonObjectReader& p) {
+/// The optional "discretization" (super_twisting_step.h; default the paper's explicit_euler) of
+/// the super-twisting schemes, and the "injection_time_constant" of those that publish their
+/// equivalent injection.
+inline SuperTwistingOptions read_super_twisting_options(JsonObjectReader& p, bool publishes_injection) {
   SuperTwistingOptions o;
   std::vector<std::string> names;  // for the reader's "did you mean"
   for (Discretization d : kAllDiscretizations) names.emplace_back(discretization_name(d));
   o.discretization = parse_discretization(p.choice("discretization", names, names.front()));
-  o.injection_time_constant = p.positive_number("injection_time_constant", o.injection_time_constant);
+  if (publishes_injection) {
+    o.injection_time_constant = p.positive_number("injection_time_constant", o.injection_time_constant);
+  }
   return o;
 }
 
@@ -83,7 +93,7 @@ AnyEstimator<Model> make_estimator_unchecked(std::string_view name, JsonObjectRe
   constexpr int N = Model::kDim;
   if (name == "super_twisting") {
     return SuperTwistingObserver<Model>(model, {read_vec<N>(p, "alpha"), read_vec<N>(p, "lambda")}, delta,
-                                        read_super_twisting_options(p));
+                                        read_super_twisting_options(p, true));
   }
   if (name == "luenberger") {
     return LuenbergerObserver<Model>(model, {read_vec<N>(p, "omega_n"), read_vec<N>(p, "zeta")}, delta);
@@ -108,7 +118,7 @@ AnyEstimator<Model> make_estimator_unchecked(std::string_view name, JsonObjectRe
     return KalmanFilter<N, 3>({read_vec<N>(p, "noise_density"), read_vec<N>(p, "measurement_variance")}, delta);
   }
   if (name == "levant") {
-    return LevantDifferentiator<N>(read_vec<N>(p, "lipschitz_bound"), delta, read_super_twisting_options(p));
+    return LevantDifferentiator<N>(read_vec<N>(p, "lipschitz_bound"), delta, read_super_twisting_options(p, false));
   }
   require_known_estimator(name, p.path());
   throw std::logic_error("estimator_names() lists \"" + std::string(name) + "\" but make_estimator does not build it");
