@@ -3,7 +3,7 @@
 # What CI runs (.ci/run), in three stages:
 #   1. the Release build and every test (ctest);
 #   2. the same tests built with AddressSanitizer + UndefinedBehaviorSanitizer (build-sanitize/),
-#      but the few slow Monte Carlo and end-to-end tests (SANITIZE_EXCLUDE below);
+#      but one slow Monte Carlo test (SANITIZE_EXCLUDE below);
 #   3. each libFuzzer target (tests/fuzz, built with clang in build-fuzz/) for
 #      STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed corpus.
 # Usage: scripts/test.sh [--quick]      (--quick: stage 1 only)
@@ -45,10 +45,9 @@ run_ctest() {
 bash "$repo/scripts/build.sh" "$repo/build"
 run_ctest "$repo/build" release
 
-# Slow under the sanitizers (Monte Carlo coverage of the identification, tuning searches, the
-# published studies): they run in stage 1; their code paths are exercised under the sanitizers by
-# the faster tests of the same files.
-SANITIZE_EXCLUDE='NoisyLogs|GainTuner|TuneCommandLine|PublishedTable'
+# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in stage 1,
+# and the faster identification tests run its code under the sanitizers.
+SANITIZE_EXCLUDE='NoisyLogs'
 
 if [ "$quick" -eq 0 ]; then
   echo "== sanitizers: ASan + UBSan build of the suite"
