@@ -3,7 +3,7 @@
 // §13.2, the hybrid-free discrete EKF), state x = (q, q̇) or, with the friction level augmented,
 // x = (q, q̇, c) with c a random walk (Simon §13.5 parameter estimation by state augmentation):
 //   q' = q̇,  q̇' = f(t, q, q̇, u) − c ∘ s_w(q̇),  c' = w_c
-// where s_w(v) = tanh(v / w) is the smoothed sign of plants/sign.h: c is the level of a Coulomb
+// where s_w(v) = tanh(v / w) is the smoothed sign of estimators/sign.h: c is the level of a Coulomb
 // term the model lacks, in acceleration units like f+ (Ps/J for the paper's pendulum).
 //
 // Process model: one classical RK4 step of length δ with u held (zero-order hold),
@@ -31,7 +31,7 @@
 #include "estimators/estimator.h"
 #include "estimators/json_vector.h"
 #include "estimators/parameter_checks.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 
 namespace stobench {
 

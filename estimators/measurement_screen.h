@@ -6,7 +6,7 @@
 // coordinates is not finite or exceeds kMeasurementLimit in magnitude. A rejected sample is never
 // used: the estimator skips its correction and only predicts with its model (each update() says
 // how), so its state stays finite, and the count of rejected samples is kept for the results
-// tables (bench/cell_runner.h). The alternative policy, stopping the run with an error, belongs to
+// tables (bench/study/cell_runner.h). The alternative policy, stopping the run with an error, belongs to
 // the caller, who can read the count after every step.
 //
 // kMeasurementLimit is 1e9 in the position's unit (rad or m): no joint or encoder reads that, so

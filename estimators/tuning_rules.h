@@ -57,7 +57,7 @@ double effective_noise_std(const ScenarioKnowledge& k, double unknown_accelerati
 double observer_bandwidth(const ScenarioKnowledge& k, double unknown_acceleration_bound);
 
 /// The parameters the rule gives estimator `name`, in the JSON form make_estimator reads
-/// (bench/estimator_set.h). Throws std::invalid_argument for an unknown name.
+/// (bench/registry/estimator_set.h). Throws std::invalid_argument for an unknown name.
 nlohmann::json tuned_params(std::string_view name, const ScenarioKnowledge& k);
 
 }  // namespace stobench

@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimators/parameter_checks.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 
 namespace stobench {
 
@@ -53,7 +53,7 @@ struct BasicCoulombViscousFriction {
     return {coulomb * P(factor), viscous * P(factor), static_friction * P(factor)};
   }
 
-  // Fitting (plants/friction_identification.h): the fitted parameters as an array, every entry
+  // Fitting (identification/friction_identification.h): the fitted parameters as an array, every entry
   // >= its lower bound.
   static constexpr int kParameterCount = 2;
   static constexpr const char* kParameterNames[kParameterCount] = {"coulomb", "viscous"};

@@ -1,5 +1,5 @@
 #pragma once
-// One joint with friction, the model that identification fits (plants/friction_identification.h):
+// One joint with friction, the model that identification fits (identification/friction_identification.h):
 //   J q̈ + P(q̇) + G sin q + c = u,
 // model (1) with M = J, C = 0 and G(q) = G sin q + c: a gravity term (a link whose centre of mass
 // makes the angle q with the vertical; G = m g l) and a constant offset c (an unmodelled bias,

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimators/parameter_checks.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 #include "plants/stribeck_friction.h"
 
 namespace stobench {

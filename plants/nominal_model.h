@@ -12,7 +12,7 @@
 
 #include "estimators/parameter_checks.h"
 #include "plants/mechanical_plant.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 
 namespace stobench {
 

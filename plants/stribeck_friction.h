@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimators/parameter_checks.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 
 namespace stobench {
 
@@ -54,7 +54,7 @@ struct BasicStribeckFriction {
 
   P static_level() const { return static_friction; }
 
-  // Fitting (plants/friction_identification.h): the fitted parameters as an array, every entry
+  // Fitting (identification/friction_identification.h): the fitted parameters as an array, every entry
   // >= its lower bound (δ is not fitted). The second entry is Fs − Fc, so that box bounds alone keep Fs >= Fc; vs stays
   // away from 0, where v / vs is undefined.
   static constexpr int kParameterCount = 4;

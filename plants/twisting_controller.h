@@ -8,7 +8,7 @@
 
 #include "estimators/parameter_checks.h"
 #include "estimators/types.h"
-#include "plants/sign.h"
+#include "estimators/sign.h"
 
 namespace stobench {
 

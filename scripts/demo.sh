@@ -19,13 +19,13 @@ echo "== discretizations of the super-twisting observer"
 "$stobench" discretizations --out results/discretizations --timing-seconds 0.2
 echo "== a stick-slip run"
 "$stobench" stick-slip --out results/stick_slip
-"$python" bench/plot_figures.py results
+"$python" bench/plots/plot_figures.py results
 
 echo "== friction identification: log -> identify -> gains -> observer run"
 "$stobench" simulate-log stribeck_joint --noise 1e-4 --quantization 1e-4 --outliers 0.01 --outlier-size 0.02 \
   --out results/identification/log.csv
 "$stobench" identify results/identification/log.csv --model lugre_static --inertia 1 --out results/identification/id.json
-"$python" bench/plot_identification.py results/identification/id.json
+"$python" bench/plots/plot_identification.py results/identification/id.json
 rm -rf "$build_dir/studies/identified_observers"
 "$stobench" run results/identification/observer_study.json --out "$build_dir/studies" --quiet \
   --identification results/identification/id.json=sto_condition5 \
@@ -44,7 +44,7 @@ publish_study() {
   "$stobench" run "$scenario" --out "$build_dir/studies" "$@"
   mkdir -p "results/studies/$name"
   cp "$build_dir/studies/$name/table.json" "$build_dir/studies/$name/table.md" "results/studies/$name/"
-  "$python" bench/plot_table.py "results/studies/$name/table.json"
+  "$python" bench/plots/plot_table.py "results/studies/$name/table.json"
 }
 
 echo "== gains tuned by optimization: every estimator at its tuning rule and tuned from it"
@@ -59,7 +59,7 @@ for file in results/tuned_gains/*.gains.json; do gains+=(--gains "$file"); done
 rm -rf "$build_dir/studies/tuned_gains"
 "$stobench" run bench/scenarios/tuned_gains.json "${gains[@]}" --out "$build_dir/studies"
 cp "$build_dir/studies/tuned_gains/table.json" "$build_dir/studies/tuned_gains/table.md" results/tuned_gains/
-"$python" bench/plot_tuned_gains.py results/tuned_gains/table.json results/tuned_gains
+"$python" bench/plots/plot_tuned_gains.py results/tuned_gains/table.json results/tuned_gains
 
 echo "== built-in studies"
 # tuned_gains runs above with its tuned gains; monte_carlo_throughput is the 1000-seed timing of

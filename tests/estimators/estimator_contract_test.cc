@@ -1,4 +1,4 @@
-// One contract suite over every estimator of bench/estimator_set.h (the interface of
+// One contract suite over every estimator of bench/registry/estimator_set.h (the interface of
 // estimators/estimator.h): reset, determinism, bad parameters rejected with a clear error, no
 // allocation per step, convergence on the paper's example.
 
@@ -10,8 +10,8 @@
 #include <string>
 #include <variant>
 
-#include "bench/estimator_set.h"
-#include "bench/paper_example.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/experiments/paper_example.h"
 #include "plants/nominal_model.h"
 #include "plants/pendulum.h"
 #include "tests/support/allocation_counter.h"

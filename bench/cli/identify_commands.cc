@@ -1,0 +1,201 @@
+// stobench identify, stobench simulate-log: from a logged run to friction parameters, f+ and
+// gains (identification/friction_identification.h), and logs of a scenario's plant made without hardware
+// (bench/identification/identification_logs.h). See docs/identification.md.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "bench/cli/commands.h"
+#include "bench/identification/identification_logs.h"
+#include "bench/identification/identification_source.h"
+#include "bench/io/provenance.h"
+#include "bench/study/scenario.h"
+#include "identification/friction_identification.h"
+
+namespace stobench {
+namespace {
+
+struct IdentifyCommand {
+  std::string log_path;
+  std::string out = "id.json";
+  std::string fit_csv_path;  ///< empty: next to --out, "<stem>_fit.csv"
+  IdentificationOptions options;
+  LogReadOptions read;
+  bool known_inertia = false;
+};
+
+void print_summary(const Identification& id, const MotionLog& log) {
+  std::printf("friction identification (%s, loss %s): %ld samples, %d joint(s), step %.6g s, %.3f s\n",
+              to_string(id.options.model), to_string(id.options.loss), log.samples(), log.joints(), log.step,
+              id.seconds);
+  for (const JointIdentification& j : id.joints) {
+    std::printf(" joint %d (%ld of %ld segments sliding, position residual rms %.3g rad, robust sigma %.3g rad)\n",
+                j.joint, j.sliding_segments, j.segments, j.position_residuals.rms, j.position_residuals.robust_sigma);
+    for (const ParameterEstimate& p : j.parameters) {
+      if (p.fitted || p.name == "static_friction") {
+        std::printf("   %-22s %14.8g  +- %.3g%s\n", p.name.c_str(), p.value, p.standard_error,
+                    p.fitted ? "" : "  (derived)");
+      }
+    }
+    const FPlusBound& f = j.f_plus;
+    std::printf("   f+ = %.6g over |qdot| <= %.4g (k = %g standard errors; %.6g at the estimate):\n", f.total,
+                f.velocity_range, id.options.k_sigma, f.at_estimate);
+    std::printf("        unknown friction %.4g + velocity mismatch %.4g + nominal uncertainty %.4g\n",
+                f.unknown_friction, f.velocity_mismatch, f.nominal_uncertainty);
+    std::printf("   largest |qddot| along the log by the identified model %.4g (the L of Levant's differentiator)\n",
+                f.acceleration_bound);
+    for (const GainRecommendation& g : j.gains) {
+      std::printf("   gains (%s): alpha = %.6g, lambda = %.6g; condition (5) with q = %g %s (margin %+.3f)\n",
+                  g.rule.c_str(), g.gains.alpha, g.gains.lambda, id.options.q,
+                  g.check.satisfied ? "satisfied" : "NOT satisfied", g.check.margin);
+    }
+  }
+}
+
+void run_identify(const IdentifyCommand& c) {
+  const MotionLog log = read_log_csv(c.log_path, c.read);
+  IdentificationOptions options = c.options;
+  options.fit_inertia = !c.known_inertia;
+  const Identification id = identify(log, options);
+  print_summary(id, log);
+  const nlohmann::json doc = {{"schema", kIdentificationSchema},
+                              {"kind", "friction_identification"},
+                              {"provenance", provenance_json()},
+                              {"log", {{"path", c.log_path}, {"samples", log.samples()}, {"joints", log.joints()},
+                                       {"step", log.step}}},
+                              {"results", to_json(id)}};
+  const std::filesystem::path out(c.out);
+  const std::string fit_path = c.fit_csv_path.empty()
+                                   ? (out.parent_path() / (out.stem().string() + "_fit.csv")).string()
+                                   : c.fit_csv_path;
+  // The fit trace first: id.json, the file a user acts on, appears only when everything worked.
+  std::string fit;
+  for (const JointIdentification& j : id.joints) {
+    fit += (log.joints() > 1 ? "# joint " + std::to_string(j.joint) + "\n" : std::string()) + fit_csv(log, j);
+  }
+  write_file_atomically(fit_path, fit);
+  write_file_atomically(c.out, doc.dump(2) + "\n");
+  std::printf(" wrote %s and %s\n", c.out.c_str(), fit_path.c_str());
+}
+
+struct SimulateLogCommand {
+  std::string scenario;
+  std::string out = "log.csv";
+  std::optional<double> delta, duration, noise, quantization;
+  SimulatedLogOptions options;
+};
+
+/// The scenario document named by c.scenario (a file, or a built-in name), with the command
+/// line's overrides put in place.
+nlohmann::json simulate_log_scenario(const SimulateLogCommand& c) {
+  nlohmann::json doc;
+  if (std::filesystem::exists(c.scenario)) {
+    doc = read_json_document(c.scenario);
+  } else if (std::optional<nlohmann::json> built_in = built_in_log_scenario(c.scenario)) {
+    doc = *built_in;
+  } else {
+    std::string names;
+    for (const std::string& n : built_in_log_scenario_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("simulate-log: \"" + c.scenario + "\" is neither a scenario file nor a built-in name (" +
+                                names + ")");
+  }
+  // Each override goes into its section, unless the section is not an object: parse_scenario
+  // then reports it at its path.
+  const auto section = [&doc](const char* name) -> nlohmann::json* {
+    if (!doc.is_object()) return nullptr;
+    nlohmann::json& s = doc[name];
+    if (s.is_null()) s = nlohmann::json::object();
+    return s.is_object() ? &s : nullptr;
+  };
+  if (nlohmann::json* sampling = c.delta || c.duration ? section("sampling") : nullptr) {
+    if (c.delta) (*sampling)["delta"] = *c.delta;
+    if (c.duration) (*sampling)["duration"] = *c.duration;
+  }
+  if (nlohmann::json* measurement = c.noise || c.quantization ? section("measurement") : nullptr) {
+    if (c.noise) {
+      // 0 is no noise; a negative σ is left for the scenario's check to reject.
+      (*measurement)["noise"] = *c.noise == 0.0 ? nlohmann::json{{"kind", "none"}}
+                                                : nlohmann::json{{"kind", "gaussian"}, {"std", *c.noise}};
+    }
+    if (c.quantization && *c.quantization != 0.0) (*measurement)["quantization"] = {{"resolution", *c.quantization}};
+    if (c.quantization && *c.quantization == 0.0) measurement->erase("quantization");
+  }
+  return doc;
+}
+
+void run_simulate_log(const SimulateLogCommand& c) {
+  const SimulatedLog log = simulate_log(simulate_log_scenario(c), c.scenario, c.options);
+  write_file_atomically(c.out, simulated_log_csv(log));
+  std::printf("simulated %ld samples of %d joint(s) of %s (seed %llu); wrote %s\n", log.run.log.samples(),
+              log.run.log.joints(), c.scenario.c_str(), static_cast<unsigned long long>(log.header["seed"].get<std::uint64_t>()),
+              c.out.c_str());
+}
+
+}  // namespace
+
+void add_identify_commands(CLI::App& app) {
+  auto id = std::make_shared<IdentifyCommand>();
+  CLI::App* identify_cmd = app.add_subcommand("identify", "fit friction from a logged run; print f+ and gains");
+  identify_cmd->add_option("log", id->log_path, "the log (CSV: t, q, u [, qdot]; see docs/identification.md)")
+      ->required();
+  identify_cmd->add_option("--model", id->options.model, "coulomb_viscous, stribeck, or lugre_static (= stribeck)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, FrictionModel>{
+                                              {"coulomb_viscous", FrictionModel::kCoulombViscous},
+                                              {"stribeck", FrictionModel::kStribeck},
+                                              {"lugre_static", FrictionModel::kStribeck}},
+                                          CLI::ignore_case));
+  identify_cmd->add_option("--out", id->out, "the identification file (JSON)")->capture_default_str();
+  identify_cmd->add_option("--fit-csv", id->fit_csv_path, "the fit trace for the plot (default: <out>_fit.csv)");
+  identify_cmd->add_option("--inertia", id->options.inertia, "J: the known value, or the start when fitted")
+      ->capture_default_str();
+  identify_cmd->add_flag("--known-inertia", id->known_inertia, "hold J at --inertia instead of fitting it");
+  identify_cmd->add_flag("--gravity", id->options.fit_gravity, "fit a gravity term G sin q");
+  identify_cmd->add_flag("--offset", id->options.fit_offset, "fit a constant offset c");
+  identify_cmd->add_option("--loss", id->options.loss, "robust loss: none, huber, cauchy")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, RobustLoss>{{"none", RobustLoss::kNone},
+                                                                            {"huber", RobustLoss::kHuber},
+                                                                            {"cauchy", RobustLoss::kCauchy}},
+                                          CLI::ignore_case));
+  identify_cmd->add_option("--k-sigma", id->options.k_sigma, "f+ margin in standard errors")->capture_default_str();
+  identify_cmd->add_option("--velocity-range", id->options.velocity_range, "|qdot| range for f+ (0: the log's)")
+      ->capture_default_str();
+  identify_cmd->add_option("--q", id->options.q, "the q of condition (5)")->capture_default_str();
+  identify_cmd->add_option("--segment-length", id->options.segment_length, "samples per shooting segment")
+      ->capture_default_str();
+  identify_cmd->add_option("--substeps", id->options.substeps, "RK4 steps per sample in the cost")
+      ->capture_default_str();
+  identify_cmd->add_option("--smoother-half-width", id->options.smoother_half_width, "m of the 2m+1 smoother")
+      ->capture_default_str();
+  identify_cmd->add_option("--stribeck-shape", id->options.stribeck_shape, "delta of the Stribeck law (fixed)")
+      ->capture_default_str();
+  identify_cmd->add_flag("!--no-simulation-error", id->options.simulation_error,
+                         "stop after the equation-error fit");
+  identify_cmd->add_option("--position-scale", id->read.position_scale, "per joint, multiplies q (e.g. -1)");
+  identify_cmd->add_option("--input-scale", id->read.input_scale, "per joint, multiplies u (e.g. -1)");
+  identify_cmd->add_option("--threads", id->options.threads, "Ceres threads")->capture_default_str();
+  identify_cmd->callback([id] { run_identify(*id); });
+
+  auto sim = std::make_shared<SimulateLogCommand>();
+  CLI::App* sim_cmd = app.add_subcommand("simulate-log", "write the log of a simulated run of a scenario's plant");
+  sim_cmd->add_option("scenario", sim->scenario,
+                      "a scenario file (docs/scenario.md), or a built-in: pendulum (the paper's), stribeck_joint")
+      ->required();
+  sim_cmd->add_option("--out", sim->out, "the log (CSV)")->capture_default_str();
+  sim_cmd->add_option("--delta", sim->delta, "sampling interval [s] (replaces the scenario's)");
+  sim_cmd->add_option("--duration", sim->duration, "[s] (replaces the scenario's)");
+  sim_cmd->add_option("--noise", sim->noise, "Gaussian position noise sigma [rad] (replaces measurement.noise; 0: none)");
+  sim_cmd->add_option("--quantization", sim->quantization,
+                      "position quantum [rad] (replaces measurement.quantization; 0: none)");
+  sim_cmd->add_option("--outliers", sim->options.outlier_fraction, "share of samples with a spike")
+      ->capture_default_str();
+  sim_cmd->add_option("--outlier-size", sim->options.outlier_size, "spike [rad]")->capture_default_str();
+  sim_cmd->add_option("--seed", sim->options.seed, "the sensor's seed (default: that of the scenario's first replicate)");
+  sim_cmd->add_flag("--with-velocity", sim->options.with_velocity, "log the true velocity as qdot");
+  sim_cmd->callback([sim] { run_simulate_log(*sim); });
+}
+
+}  // namespace stobench

@@ -1,0 +1,127 @@
+// stobench run, merge, report, list: studies described by scenario files.
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/commands.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/tuning/gain_tuner.h"
+#include "bench/identification/identification_source.h"
+#include "bench/registry/plant_registry.h"
+#include "bench/io/progress_bar.h"
+#include "bench/io/provenance.h"
+#include "bench/study/result_table.h"
+#include "bench/study/scenario.h"
+#include "bench/study/study_runner.h"
+
+namespace stobench {
+namespace {
+
+std::atomic<bool> interrupt_requested{false};
+
+extern "C" void on_interrupt(int) { interrupt_requested = true; }
+
+struct RunOptions {
+  std::string scenario;
+  std::string out = "results";
+  int threads = 0;
+  std::string shard = "0/1";
+  bool quiet = false;
+  std::vector<std::string> gains;  ///< tuned-gains files, applied in order
+  std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
+};
+
+void run(const RunOptions& o) {
+  nlohmann::json document = read_json_document(o.scenario);
+  for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_document(file), file);
+  for (const std::string& text : o.identifications) {
+    const IdentificationUse use = parse_identification_use(text);
+    document = apply_identification(document, o.scenario, read_json_document(use.file), use);
+  }
+  const Scenario scenario = parse_scenario(document, o.scenario);
+  StudyOptions options;
+  options.out_dir = o.out;
+  options.threads = o.threads;
+  options.shard = parse_shard(o.shard);
+  options.progress = !o.quiet && ProgressBar::stderr_is_terminal();
+  options.stop = &interrupt_requested;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const StudyOutcome outcome = run_study(scenario, options);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::printf("%s: %ld cells in this shard, %ld resumed from disk, %ld run\n", scenario.name.c_str(),
+              outcome.cells_in_shard, outcome.cells_resumed, outcome.cells_run);
+  if (outcome.interrupted) {
+    throw Interrupted("interrupted; the finished cells are kept in " + outcome.study_dir +
+                      ", rerun the same command to resume");
+  }
+  if (outcome.table_path.empty()) {
+    std::printf("  this shard is done; when every shard is, join them with: stobench merge DIRS... --out table.json\n");
+    return;
+  }
+  const nlohmann::json table = load_table(outcome.table_path);
+  const std::string markdown_path = (std::filesystem::path(outcome.study_dir) / "table.md").string();
+  write_file_atomically(markdown_path, table_markdown(table));
+  std::printf("  wrote %s and %s\n", outcome.table_path.c_str(), markdown_path.c_str());
+}
+
+void print_catalogue(const char* title, const std::vector<std::pair<std::string, std::string>>& entries) {
+  std::printf("%s:\n", title);
+  for (const auto& [name, line] : entries) std::printf("  %-18s %s\n", name.c_str(), line.c_str());
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app) {
+  auto run_options = std::make_shared<RunOptions>();
+  CLI::App* run_cmd = app.add_subcommand("run", "run a study described by a scenario file (docs/scenario.md)");
+  run_cmd->add_option("scenario", run_options->scenario, "the scenario JSON file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out", run_options->out, "output directory; the study goes to OUT/NAME")->capture_default_str();
+  run_cmd->add_option("--threads", run_options->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  run_cmd->add_option("--shard", run_options->shard, "run shard i of N (0 <= i < N), e.g. for a Slurm job array")->capture_default_str();
+  run_cmd->add_flag("--quiet", run_options->quiet, "no progress bar");
+  run_cmd->add_option("--gains", run_options->gains,
+                      "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
+                      "with its label")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--identification", run_options->identifications,
+                      "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
+                      "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
+                      "`stobench identify` (docs/identification.md)");
+  run_cmd->callback([run_options] { run(*run_options); });
+
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  CLI::App* merge = app.add_subcommand("merge", "join the shard directories of one study into its results table");
+  merge->add_option("shards", *merge_dirs, "the OUT/NAME directories of the shards")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", *merge_out, "the table file to write")->required();
+  merge->callback([merge_dirs, merge_out] {
+    merge_studies(*merge_dirs, *merge_out);
+    std::printf("wrote %s\n", merge_out->c_str());
+  });
+
+  auto report_table = std::make_shared<std::string>();
+  CLI::App* report = app.add_subcommand("report", "render a results table as Markdown on standard output");
+  report->add_option("table", *report_table, "a table.json")->required()->check(CLI::ExistingFile);
+  report->callback([report_table] { std::cout << table_markdown(load_table(*report_table)); });
+
+  CLI::App* list = app.add_subcommand("list", "list the plants, controllers and estimators a scenario can name");
+  list->callback([] {
+    print_catalogue("plants", plant_catalogue());
+    print_catalogue("friction laws", friction_law_catalogue());
+    print_catalogue("controllers", controller_catalogue());
+    print_catalogue("estimators", estimator_catalogue());
+    print_catalogue("metrics", {{"convergence_time", "first time after which the error stays in its band"},
+                                {"peak", "largest error over the run (peaking)"},
+                                {"rms_after_convergence", "RMS error from the convergence time on"},
+                                {"max_after_convergence", "largest error from the convergence time on"},
+                                {"chattering", "total variation of the velocity estimate over the truth's"}});
+  });
+}
+
+}  // namespace stobench

@@ -1,0 +1,18 @@
+# JSON input with error paths, provenance and atomic writes, progress, trace CSV.
+
+# The commit that built the binary, refreshed at every build (cheap: rewritten only on change).
+set(STOBENCH_GIT_COMMIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cc)
+add_custom_target(stobench_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${STOBENCH_GIT_COMMIT_SOURCE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_git_commit.cmake
+  BYPRODUCTS ${STOBENCH_GIT_COMMIT_SOURCE}
+  COMMENT "Recording the git commit for result provenance")
+
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+add_library(bench_io json_reader.cc progress_bar.cc provenance.cc ${STOBENCH_GIT_COMMIT_SOURCE})
+add_dependencies(bench_io stobench_git_commit)
+target_link_libraries(bench_io PUBLIC estimators)
+target_compile_definitions(bench_io PRIVATE
+  STOBENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  STOBENCH_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off"
+  STOBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

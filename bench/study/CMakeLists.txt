@@ -1,0 +1,3 @@
+# The study engine: scenarios, cells, the runner, result tables.
+add_library(bench_study case_spec.cc cell_runner.cc result_table.cc scenario.cc study_runner.cc)
+target_link_libraries(bench_study PUBLIC bench_registry bench_metrics bench_io Threads::Threads)

@@ -1,0 +1,267 @@
+#include "bench/study/case_spec.h"
+
+#include <cmath>
+#include <set>
+
+#include "bench/study/cell_runner.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/io/json_reader.h"
+#include "bench/registry/plant_registry.h"
+#include "estimators/gain_design.h"
+#include "estimators/tuning_rules.h"
+
+namespace stobench {
+namespace {
+
+/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "friction", "inertia"}.
+NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, EstimatorSpec& spec) {
+  NominalTerms terms;
+  if (!j) return terms;
+  JsonObjectReader r(*j, path);
+  if (const nlohmann::json* m = r.optional("mismatch")) {
+    JsonObjectReader mr(*m, r.child_path("mismatch"));
+    spec.mismatch.parameter_fraction = mr.number("parameter_fraction", 0.0);
+    if (const nlohmann::json* f = mr.optional("friction")) spec.mismatch_friction = *f;
+    spec.mismatch_friction_path = mr.child_path("friction");
+    if (mr.has("inertia")) spec.mismatch_inertia = mr.positive_number("inertia");
+    spec.mismatch_inertia_path = mr.child_path("inertia");
+    mr.finish();
+    validated_at(spec.mismatch, r.child_path("mismatch"));
+  }
+  terms.gravity = r.boolean("gravity", terms.gravity);
+  terms.viscous_friction = r.boolean("viscous_friction", terms.viscous_friction);
+  terms.dry_friction = r.boolean("dry_friction", terms.dry_friction);
+  if (const nlohmann::json* s = r.optional("dry_friction_sign")) {
+    JsonObjectReader sr(*s, r.child_path("dry_friction_sign"));
+    const std::string kind = sr.choice("kind", {"exact", "tanh", "rational"}, "exact");
+    const double width = kind == "exact" ? 0.0 : sr.positive_number("width");
+    sr.finish();
+    terms.dry_friction_sign = kind == "tanh" ? SignFunction::tanh(width)
+                              : kind == "rational" ? SignFunction::rational(width)
+                                                   : SignFunction::exact();
+  }
+  r.finish();
+  return terms;
+}
+
+/// The standard deviation of the measurement noise (uniform: b/√3; sinusoid: ε/√2, its RMS).
+double noise_std_of(const MeasurementNoise& n) {
+  const double random = n.kind == MeasurementNoise::Kind::kGaussian ? n.scale
+                        : n.kind == MeasurementNoise::Kind::kUniform ? n.scale / std::sqrt(3.0)
+                                                                     : 0.0;
+  return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude);
+}
+
+/// {"rule": "default", what the scenario knows...}: the estimator's parameters by its tuning rule
+/// (estimators/tuning_rules.h), with δ from the sampling and, unless given, the noise level from
+/// the measurement section (so a sweep of the noise retunes every rule with it).
+nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, const SamplingOptions& sampling,
+                              const std::string& path) {
+  const double delta = sampling.delta;
+  JsonObjectReader r(j, path);
+  const std::string rule = r.choice("rule", {"default", "condition5"}, "");
+  if (rule == "condition5") {
+    // The super-twisting gains of condition (5) from f+ and q (gain_design.h), α = 3 f+.
+    if (name != "super_twisting") throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
+    const double f_plus = r.positive_number("f_plus");
+    const double q = r.number("q", 0.1);
+    const double safety = r.number("lambda_safety", 1.1);
+    r.finish();
+    try {
+      const SuperTwistingGains g = design_gains_condition5(f_plus, q, safety);
+      return {{"alpha", g.alpha}, {"lambda", g.lambda}};
+    } catch (const std::invalid_argument& e) {
+      throw JsonInputError(path, e.what());
+    }
+  }
+  ScenarioKnowledge k;
+  k.delta = delta;
+  k.noise_std = r.non_negative_number("noise_std", noise_std_of(sampling.sensor.noise));
+  k.f_plus = r.non_negative_number("f_plus", k.f_plus);
+  k.acceleration_bound = r.non_negative_number("acceleration_bound", k.acceleration_bound);
+  k.initial_position_spread = r.positive_number("initial_position_spread", k.initial_position_spread);
+  k.initial_velocity_spread = r.positive_number("initial_velocity_spread", k.initial_velocity_spread);
+  k.condition5_q = r.positive_number("condition5_q", k.condition5_q);
+  r.finish();
+  require_known_estimator(name, path.substr(0, path.rfind('.')) + ".name");
+  try {
+    return tuned_params(name, k);
+  } catch (const std::invalid_argument& e) {
+    throw JsonInputError(path, e.what());
+  }
+}
+
+/// "measurement": {"noise": {...}, "quantization": {...}, "delay_samples": d, "jitter": J, "faults": {...}}.
+SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  SensorOptions s;
+  if (const nlohmann::json* n = r.optional("noise")) {
+    JsonObjectReader nr(*n, r.child_path("noise"));
+    const std::string kind = nr.choice("kind", {"none", "gaussian", "uniform", "sinusoidal"}, "");
+    if (kind == "gaussian") s.noise = MeasurementNoise::gaussian(nr.positive_number("std"));
+    if (kind == "uniform") s.noise = MeasurementNoise::uniform(nr.positive_number("bound"));
+    if (kind == "sinusoidal") {
+      s.noise = MeasurementNoise::sinusoid(nr.positive_number("amplitude"), nr.number("frequency"));
+      s.noise.sine_phase_step = nr.number("phase_step", 0.0);
+    }
+    nr.finish();
+    validated_at(s.noise, r.child_path("noise"));
+  }
+  if (const nlohmann::json* q = r.optional("quantization")) {
+    JsonObjectReader qr(*q, r.child_path("quantization"));
+    if (qr.has("counts_per_revolution") == qr.has("resolution")) {
+      throw JsonInputError(qr.path(), "expected exactly one of \"counts_per_revolution\" and \"resolution\"");
+    }
+    s.quantization = qr.has("resolution")
+                         ? EncoderQuantization{qr.positive_number("resolution")}
+                         : EncoderQuantization::counts_per_revolution(qr.positive_number("counts_per_revolution"));
+    qr.finish();
+  }
+  s.delay_samples = static_cast<int>(r.integer("delay_samples", 0, 0, 1000000));
+  s.jitter_fraction = r.non_negative_number("jitter", 0.0);
+  if (const nlohmann::json* f = r.optional("faults")) {
+    JsonObjectReader fr(*f, r.child_path("faults"));
+    s.faults.probability = fr.number("probability");
+    if (s.faults.probability < 0.0 || s.faults.probability > 1.0) {
+      throw JsonInputError(fr.child_path("probability"), "expected a probability in [0, 1], got " + describe_value(s.faults.probability));
+    }
+    const std::string kind = fr.choice("kind", {"nan", "inf", "spike"}, "nan");
+    s.faults.kind = kind == "nan" ? MeasurementFaults::Kind::kNaN
+                    : kind == "inf" ? MeasurementFaults::Kind::kInf
+                                    : MeasurementFaults::Kind::kSpike;
+    if (s.faults.kind == MeasurementFaults::Kind::kSpike) {
+      s.faults.spike_magnitude = fr.positive_number("spike_magnitude", s.faults.spike_magnitude);
+    }
+    fr.finish();
+  }
+  r.finish();
+  return validated_at(s, path);
+}
+
+/// "disturbance": Δ(t) = bias + amplitude sin(frequency t) (input_disturbance.h).
+InputDisturbance read_disturbance(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  InputDisturbance d{.bias = r.number("bias", 0.0),
+                     .amplitude = r.non_negative_number("amplitude", 0.0),
+                     .frequency = r.number("frequency", 0.0)};
+  r.finish();
+  return validated_at(d, path);
+}
+
+std::vector<double> read_vector(JsonObjectReader& r, const std::string& key) {
+  const nlohmann::json& v = r.required(key);
+  if (!v.is_array() || v.empty()) throw JsonInputError(r.child_path(key), "expected a non-empty array of numbers");
+  return r.numbers(key, v.size());
+}
+
+}  // namespace
+
+CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
+  CaseSpec c;
+  JsonObjectReader top(scenario, prefix);
+  top.string("schema");
+  top.string("name");
+  top.string("description", "");
+  top.optional("seeds");  // read by parse_scenario
+  // The record of `run --identification` (bench/identification/identification_source.h): what was applied is
+  // already in the estimators; kept for the reader.
+  top.optional("identification");
+
+  c.plant = top.required("plant");
+  c.plant_path = top.child_path("plant");
+
+  c.initial_state_path = top.child_path("initial_state");
+  JsonObjectReader x0 = top.object("initial_state");
+  c.q0 = read_vector(x0, "q");
+  c.qdot0 = read_vector(x0, "qdot");
+  x0.finish();
+
+  c.controller = top.required("controller");
+  c.controller_path = top.child_path("controller");
+  {
+    JsonObjectReader ctrl(c.controller, c.controller_path);
+    c.feedback = ctrl.choice("feedback", {"true_state", "estimate"}, "true_state") == "estimate"
+                     ? ControllerFeedback::kEstimate
+                     : ControllerFeedback::kTrueState;
+  }
+
+  JsonObjectReader sampling = top.object("sampling");
+  c.sampling.delta = sampling.positive_number("delta");
+  c.sampling.duration = sampling.positive_number("duration");
+  c.sampling.truth.max_substep = sampling.positive_number("truth_max_substep", c.sampling.truth.max_substep);
+  c.sampling.truth.min_substeps = static_cast<int>(sampling.integer("truth_min_substeps", c.sampling.truth.min_substeps, 1, 10000));
+  sampling.finish();
+  if (const nlohmann::json* m = top.optional("measurement")) {
+    c.sampling.sensor = read_sensor(*m, top.child_path("measurement"));
+  }
+  if (const nlohmann::json* d = top.optional("disturbance")) {
+    c.sampling.disturbance = read_disturbance(*d, top.child_path("disturbance"));
+  }
+  try {
+    c.sampling.validate();
+  } catch (const std::invalid_argument& e) {
+    throw JsonInputError(top.child_path("sampling"), e.what());
+  }
+
+  c.min_dwell = 0.1 * c.sampling.duration;
+  if (const nlohmann::json* m = top.optional("metrics")) {
+    JsonObjectReader metrics(*m, top.child_path("metrics"));
+    c.position_band = metrics.positive_number("position_band", c.position_band);
+    c.velocity_band = metrics.positive_number("velocity_band", c.velocity_band);
+    c.min_dwell = metrics.non_negative_number("min_dwell", c.min_dwell);
+    metrics.finish();
+  }
+
+  const nlohmann::json& list = top.required("estimators");
+  const std::string list_path = top.child_path("estimators");
+  if (!list.is_array() || list.empty()) {
+    throw JsonInputError(list_path, "expected a non-empty array of estimators, e.g. [{\"name\": \"super_twisting\", ...}]");
+  }
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = list_path + "[" + std::to_string(i) + "]";
+    JsonObjectReader e(list[i], path);
+    EstimatorSpec spec;
+    spec.name = e.string("name");
+    spec.label = e.string("label", spec.name);
+    spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
+    if (spec.params.is_object() && spec.params.contains("rule")) {
+      // The scheme's options are not gains: they pass through a rule unchanged.
+      nlohmann::json rule = spec.params;
+      nlohmann::json scheme = nlohmann::json::object();
+      for (const std::string& key : scheme_option_keys(spec.name)) {
+        if (rule.contains(key)) {
+          scheme[key] = rule[key];
+          rule.erase(key);
+        }
+      }
+      spec.params = params_by_rule(spec.name, rule, c.sampling, e.child_path("params"));
+      spec.params.update(scheme);
+    }
+    spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
+    spec.initial_estimate = e.choice("initial_estimate", {"zero", "measured"}, "zero");
+    spec.path = path;
+    e.finish();
+    if (!labels.insert(spec.label).second) {
+      throw JsonInputError(path + ".label", "duplicate label \"" + spec.label + "\"; give each estimator its own label");
+    }
+    c.estimators.push_back(std::move(spec));
+  }
+  top.optional("sweep");  // expanded by parse_scenario
+  top.finish();
+  return c;
+}
+
+void check_case(const CaseSpec& spec) {
+  visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
+    using Plant = std::decay_t<decltype(plant)>;
+    constexpr int N = Plant::kDim;
+    make_controller(spec.controller, spec.controller_path, plant);
+    initial_state<N>(spec);
+    for (const EstimatorSpec& e : spec.estimators) {
+      make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
+    }
+  });
+}
+
+}  // namespace stobench

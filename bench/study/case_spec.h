@@ -1,0 +1,78 @@
+#pragma once
+// One grid point of a scenario in typed form: what a Monte Carlo cell runs.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/io/json_reader.h"
+#include "bench/registry/plant_registry.h"
+#include "plants/controller_feedback.h"
+#include "plants/nominal_model.h"
+#include "plants/sampled_run.h"
+
+namespace stobench {
+
+struct EstimatorSpec {
+  std::string name;         ///< a name of estimator_names()
+  std::string label;        ///< unique within the scenario; defaults to the name
+  nlohmann::json params;    ///< the estimator's parameters (a "rule" already resolved), read by make_estimator
+  NominalTerms model_terms; ///< which plant terms the estimator's model contains
+  ModelMismatch mismatch;   ///< the model's parameters off by a fraction
+  nlohmann::json mismatch_friction;  ///< the model's Coulomb-viscous levels (null: the plant's, plant_registry.h)
+  std::string mismatch_friction_path;
+  std::optional<double> mismatch_inertia;  ///< the model's inertia (null: the plant's, plant_registry.h)
+  std::string mismatch_inertia_path;
+  std::string initial_estimate = "zero";  ///< "zero" (the paper's choice) or "measured"
+  std::string path;         ///< its JSON path (the list element), for error messages
+};
+
+struct CaseSpec {
+  nlohmann::json plant;       ///< read by visit_plant
+  std::string plant_path;
+  std::vector<double> q0, qdot0;
+  std::string initial_state_path;
+  nlohmann::json controller;  ///< read by make_controller
+  std::string controller_path;
+  ControllerFeedback feedback = ControllerFeedback::kTrueState;
+  SamplingOptions sampling;  ///< with the "measurement" (sensor) and "disturbance" sections; the sensor's
+                             ///< seed is the cell's (run_cell)
+  std::vector<EstimatorSpec> estimators;
+  double position_band = 1e-6;
+  double velocity_band = 5e-3;
+  double min_dwell = 0.0;  ///< converged = in the band for at least this long at the end; default 10 % of the run
+};
+
+/// Reads one grid point's scenario (no "sweep"); errors are JsonInputErrors with their paths.
+/// path_prefix is prepended to every path (e.g. the file name).
+CaseSpec parse_case(const nlohmann::json& scenario, const std::string& path_prefix);
+
+/// The initial state as n coordinates (errors when the scenario gives another count).
+template <int N>
+Estimate<N> initial_state(const CaseSpec& spec) {
+  if (spec.q0.size() != N || spec.qdot0.size() != N) {
+    throw JsonInputError(spec.initial_state_path, "expected q and qdot of " + std::to_string(N) +
+                                                      " coordinates for this plant, got " + std::to_string(spec.q0.size()) +
+                                                      " and " + std::to_string(spec.qdot0.size()));
+  }
+  Estimate<N> x0;
+  for (int j = 0; j < N; ++j) {
+    x0.q[j] = spec.q0[j];
+    x0.qdot[j] = spec.qdot0[j];
+  }
+  return x0;
+}
+
+/// The estimator's nominal model of plant (plant_registry.h's estimator_model).
+template <class Plant>
+auto model_of(const Plant& plant, const EstimatorSpec& e) {
+  return estimator_model(plant, e.model_terms, e.mismatch, e.mismatch_friction, e.mismatch_friction_path,
+                         e.mismatch_inertia, e.mismatch_inertia_path);
+}
+
+/// Builds everything the case names (plant, controller, estimators) without simulating, so that
+/// a bad value is reported before the study starts.
+void check_case(const CaseSpec& spec);
+
+}  // namespace stobench

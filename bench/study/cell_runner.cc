@@ -1,0 +1,267 @@
+#include "bench/study/cell_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <type_traits>
+#include <variant>
+
+#include "bench/metrics/divergence.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/io/json_reader.h"
+#include "bench/registry/plant_registry.h"
+#include "plants/nominal_model.h"
+
+namespace stobench {
+namespace {
+
+/// The outcome of a run whose estimate diverged: no metric, only the facts.
+EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, std::size_t steps, double elapsed_ns) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EstimatorOutcome out;
+  out.label = spec.label;
+  out.diverged = true;
+  for (auto [metrics, band] : {std::pair{&out.position, c.position_band}, std::pair{&out.velocity, c.velocity_band}}) {
+    *metrics = ErrorMetrics{.band = band, .min_dwell = c.min_dwell, .convergence_time = std::nullopt, .peak = kNaN,
+                            .max_after_convergence = kNaN, .rms_after_convergence = kNaN};
+  }
+  out.chattering = kNaN;
+  out.steps = static_cast<long>(steps);
+  out.ns_per_step = elapsed_ns / static_cast<double>(steps);
+  return out;
+}
+
+/// The total variation ratio of total_variation_ratio, on signals read by index (no copies).
+template <class Truth, class Estimated>
+double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimate, std::size_t from) {
+  double tv_truth = 0.0, tv_estimate = 0.0;
+  for (std::size_t k = from + 1; k < size; ++k) {
+    tv_truth += std::abs(truth(k) - truth(k - 1));
+    tv_estimate += std::abs(estimate(k) - estimate(k - 1));
+  }
+  if (tv_truth == 0.0) return tv_estimate == 0.0 ? 1.0 : std::numeric_limits<double>::infinity();
+  return tv_estimate / tv_truth;
+}
+
+template <int N>
+EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
+                          const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
+                          double elapsed_ns, CellWorkspace& workspace) {
+  const std::size_t n = samples.size();
+  if (estimate_diverged(truth, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
+  std::vector<double>& t = workspace.t;
+  std::vector<double>& e1 = workspace.e1;
+  std::vector<double>& e2 = workspace.e2;
+  t.resize(n);
+  e1.resize(n);
+  e2.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    t[k] = samples[k].t;
+    e1[k] = (truth[k].q - estimates[k].q).cwiseAbs().maxCoeff();
+    e2[k] = (truth[k].qdot - estimates[k].qdot).cwiseAbs().maxCoeff();
+  }
+  EstimatorOutcome out;
+  out.label = spec.label;
+  out.position = compute_error_metrics(t, e1, c.position_band, c.min_dwell);
+  out.velocity = compute_error_metrics(t, e2, c.velocity_band, c.min_dwell);
+  std::size_t from = 0;
+  if (out.velocity.convergence_time) {
+    from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *out.velocity.convergence_time) - t.begin());
+  }
+  double ratio_sum = 0.0;
+  for (int j = 0; j < N; ++j) {
+    ratio_sum += total_variation_ratio_of(
+        n, [&](std::size_t k) { return truth[k].qdot[j]; }, [&](std::size_t k) { return estimates[k].qdot[j]; }, from);
+  }
+  out.chattering = ratio_sum / N;
+  out.steps = static_cast<long>(n);
+  out.ns_per_step = elapsed_ns / static_cast<double>(n);
+  return out;
+}
+
+/// A worker's buffers for plants of N coordinates (CellWorkspace::buffers).
+template <int N>
+struct TypedBuffers {
+  std::vector<Sample<N>> samples;
+  std::vector<Estimate<N>> estimates;
+};
+
+/// What every estimator of a cell is fed when the controller sees the true state.
+template <int N>
+struct TrueStateRun {
+  const std::vector<Sample<N>>* samples;
+  const std::vector<Estimate<N>>* truth;
+};
+
+template <int N>
+Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) {
+  Estimate<N> x;
+  if (spec.initial_estimate == "measured") x.q = first.y;
+  return x;
+}
+
+template <class Plant, class Controller>
+CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& controller, int grid_index,
+                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace) {
+  constexpr int N = Plant::kDim;
+  using Model = PlantNominalModel<ModelPlantOf<Plant>>;
+  using Clock = std::chrono::steady_clock;
+  const Estimate<N> x0 = initial_state<N>(c);
+  // Every random draw of the run (noise, jitter) comes from the cell's seed, so replicates differ
+  // and a rerun is identical.
+  SamplingOptions sampling = c.sampling;
+  sampling.sensor.seed = seed;
+  CellResult cell;
+  TypedBuffers<N>& buffers = workspace.buffers<TypedBuffers<N>>();
+  std::optional<TrueStateRun<N>> shared;
+  std::optional<SampledRun<N>> own_run;
+  std::shared_ptr<const SampledRun<N>> grid_run;
+  if (c.feedback == ControllerFeedback::kTrueState) {
+    if (truth_cache && sampling.sensor.jitter_fraction == 0.0) {
+      // Without jitter the seed drives only the sensor (the input disturbance is deterministic),
+      // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
+      // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
+      // the samples simulate_sampled would give with this seed.
+      grid_run = truth_cache->get<SampledRun<N>>(grid_index, [&] { return simulate_sampled(plant, controller, x0, sampling); });
+      Sensor<N> sensor(sampling.sensor);
+      buffers.samples.resize(grid_run->samples.size());
+      for (std::size_t k = 0; k < grid_run->samples.size(); ++k) {
+        const Sample<N>& s = grid_run->samples[k];
+        buffers.samples[k] = {s.t, sensor.measure(grid_run->sample_instants[k], grid_run->truth[k].q), s.u};
+      }
+      shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth};
+    } else {
+      own_run = simulate_sampled(plant, controller, x0, sampling);
+      shared = TrueStateRun<N>{&own_run->samples, &own_run->truth};
+    }
+  }
+  for (const EstimatorSpec& spec : c.estimators) {
+    AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, model_of(plant, spec), sampling.delta, spec.path);
+    // An estimator that fails at run time (the implicit scheme's fixed point, say) stops the
+    // study with its message, prefixed by its place in the scenario.
+    try {
+      std::visit(
+          [&](auto& e) {
+            if (shared) {
+              const std::vector<Sample<N>>& samples = *shared->samples;
+              std::vector<Estimate<N>>& estimates = buffers.estimates;
+              estimates.resize(samples.size());
+              e.reset(initial_estimate(spec, samples.front()));
+              const auto start = Clock::now();
+              for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
+              const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+              cell.estimators.push_back(evaluate<N>(spec, c, samples, *shared->truth, estimates, ns, workspace));
+              cell.estimators.back().rejected_measurements = e.rejected_measurements();
+            } else {
+              Estimate<N> xhat0;
+              if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
+              const auto start = Clock::now();
+              SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
+              const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+              cell.estimators.push_back(evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace));
+              cell.estimators.back().rejected_measurements = e.rejected_measurements();
+            }
+          },
+          estimator);
+    } catch (const JsonInputError&) {
+      throw;
+    } catch (const std::invalid_argument& error) {
+      throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
+    }
+  }
+  return cell;
+}
+
+}  // namespace
+
+double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
+  return total_variation_ratio_of(
+      truth.size(), [&](std::size_t k) { return truth[k]; }, [&](std::size_t k) { return estimate[k]; }, from);
+}
+
+CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,
+                    CellWorkspace* workspace) {
+  CellWorkspace local;
+  CellWorkspace& w = workspace ? *workspace : local;
+  CellResult cell = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
+    return run_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index, seed,
+                     truth_cache, w);
+  });
+  cell.grid_index = grid_index;
+  cell.replicate = replicate;
+  cell.seed = seed;
+  return cell;
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+double number_or_nan(const nlohmann::json& v, const std::string& path) {
+  return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : read_number(v, path);
+}
+
+ErrorMetrics metrics_from_json(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  ErrorMetrics m;
+  m.band = r.positive_number("band");
+  m.min_dwell = r.non_negative_number("min_dwell", 0.0);
+  const nlohmann::json& t = r.required("convergence_time");
+  if (!t.is_null()) m.convergence_time = read_number(t, r.child_path("convergence_time"));
+  r.boolean("converged", false);
+  m.peak = number_or_nan(r.required("peak"), r.child_path("peak"));
+  m.max_after_convergence = number_or_nan(r.required("max_after_convergence"), r.child_path("max_after_convergence"));
+  m.rms_after_convergence = number_or_nan(r.required("rms_after_convergence"), r.child_path("rms_after_convergence"));
+  r.finish();
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const CellResult& cell) {
+  nlohmann::json estimators = nlohmann::json::array();
+  for (const EstimatorOutcome& e : cell.estimators) {
+    estimators.push_back({{"label", e.label},
+                          {"position", to_json(e.position)},
+                          {"velocity", to_json(e.velocity)},
+                          {"chattering", number_or_null(e.chattering)},
+                          {"steps", e.steps},
+                          {"rejected_measurements", e.rejected_measurements},
+                          {"diverged", e.diverged},
+                          {"ns_per_step", e.ns_per_step}});
+  }
+  return {{"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
+}
+
+CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  CellResult cell;
+  cell.grid_index = static_cast<int>(r.integer("grid_index", -1, 0, 1 << 30));
+  cell.replicate = static_cast<int>(r.integer("replicate", -1, 0, 1 << 30));
+  const nlohmann::json& seed = r.required("seed");
+  if (!seed.is_number_unsigned()) throw JsonInputError(r.child_path("seed"), "expected an unsigned 64-bit integer");
+  cell.seed = seed.get<std::uint64_t>();
+  const nlohmann::json& list = r.required("estimators");
+  if (!list.is_array()) throw JsonInputError(r.child_path("estimators"), "expected an array");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    JsonObjectReader e(list[i], r.child_path("estimators") + "[" + std::to_string(i) + "]");
+    EstimatorOutcome o;
+    o.label = e.string("label");
+    o.position = metrics_from_json(e.required("position"), e.child_path("position"));
+    o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
+    o.chattering = number_or_nan(e.required("chattering"), e.child_path("chattering"));
+    o.steps = e.integer("steps", 0, 0, 1L << 40);
+    o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);
+    o.diverged = e.boolean("diverged", false);
+    o.ns_per_step = e.non_negative_number("ns_per_step", 0.0);
+    e.finish();
+    cell.estimators.push_back(o);
+  }
+  r.finish();
+  return cell;
+}
+
+}  // namespace stobench

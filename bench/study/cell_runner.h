@@ -1,0 +1,51 @@
+#pragma once
+// One Monte Carlo cell: a grid point's case simulated with one seed, every estimator run on it,
+// and the metrics of each.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench/study/case_spec.h"
+#include "bench/study/cell_workspace.h"
+#include "bench/metrics/error_metrics.h"
+
+namespace stobench {
+
+struct EstimatorOutcome {
+  std::string label;
+  ErrorMetrics position;  ///< of max_j |q_j − q̂_j|
+  ErrorMetrics velocity;  ///< of max_j |q̇_j − q̂̇_j|
+  /// Total variation of q̂̇ over that of q̇, from the velocity convergence time on (the whole run
+  /// if it never converged): 1 is a smooth estimate, larger values are chattering.
+  double chattering = 0.0;
+  long steps = 0;
+  /// Samples the estimator rejected as NaN, ±Inf or out of range (estimators/measurement_screen.h).
+  long rejected_measurements = 0;
+  /// The estimate left every scale (bench/metrics/divergence.h): the metrics are then NaN (none), and the
+  /// tables say "diverged".
+  bool diverged = false;
+  double ns_per_step = 0.0;  ///< measured wall-clock cost; not reproducible, kept out of the rows
+};
+
+struct CellResult {
+  int grid_index = 0;
+  int replicate = 0;
+  std::uint64_t seed = 0;
+  std::vector<EstimatorOutcome> estimators;
+};
+
+/// truth_cache (shared by the cells of one study) and workspace (one per thread) are optional:
+/// the result is the same without them, only slower (bench/study/cell_workspace.h).
+CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
+                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
+
+/// The chattering measure of EstimatorOutcome on one coordinate's signals, from index `from`.
+double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from);
+
+nlohmann::json to_json(const CellResult& cell);
+/// Reads a cell file's JSON back (errors name path).
+CellResult cell_from_json(const nlohmann::json& j, const std::string& path);
+
+}  // namespace stobench

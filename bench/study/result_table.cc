@@ -1,0 +1,250 @@
+#include "bench/study/result_table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "bench/io/json_reader.h"
+#include "bench/io/provenance.h"
+#include "bench/metrics/statistics.h"
+
+namespace stobench {
+namespace {
+
+const CellResult& cell_at(const std::vector<const CellResult*>& index, const Scenario& s, int g, int r) {
+  const CellResult* c = index[static_cast<std::size_t>(g) * s.seed_count + r];
+  if (!c) throw std::invalid_argument("the study is incomplete: cell (grid point " + std::to_string(g) + ", replicate " +
+                                      std::to_string(r) + ") is missing; run the missing shards, then merge again");
+  return *c;
+}
+
+std::vector<const CellResult*> index_cells(const Scenario& s, const std::vector<CellResult>& cells) {
+  std::vector<const CellResult*> index(s.grid.size() * s.seed_count, nullptr);
+  for (const CellResult& c : cells) {
+    if (c.grid_index < 0 || c.grid_index >= static_cast<int>(s.grid.size()) || c.replicate < 0 || c.replicate >= s.seed_count) {
+      throw std::invalid_argument("a cell (grid point " + std::to_string(c.grid_index) + ", replicate " +
+                                  std::to_string(c.replicate) + ") does not belong to study " + s.name);
+    }
+    index[static_cast<std::size_t>(c.grid_index) * s.seed_count + c.replicate] = &c;
+  }
+  return index;
+}
+
+template <class Get>
+nlohmann::json summary_over(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e, Get get) {
+  std::vector<double> values;
+  for (int r = 0; r < s.seed_count; ++r) values.push_back(get(cell_at(index, s, g, r).estimators.at(e)));
+  return to_json(summarize_values(values));
+}
+
+nlohmann::json metric_summaries(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e,
+                                ErrorMetrics EstimatorOutcome::*which) {
+  const auto field = [&](auto get) {
+    return summary_over(s, index, g, e, [&](const EstimatorOutcome& o) { return get(o.*which); });
+  };
+  return {{"convergence_time", field([](const ErrorMetrics& m) {
+             return m.convergence_time ? *m.convergence_time : std::numeric_limits<double>::quiet_NaN();
+           })},
+          {"peak", field([](const ErrorMetrics& m) { return m.peak; })},
+          {"rms_after_convergence", field([](const ErrorMetrics& m) { return m.rms_after_convergence; })},
+          {"max_after_convergence", field([](const ErrorMetrics& m) { return m.max_after_convergence; })}};
+}
+
+nlohmann::json grid_parameters(const GridPoint& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [path, value] : p.overrides) j[path] = value;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cells) {
+  const std::vector<const CellResult*> index = index_cells(s, cells);
+  nlohmann::json rows = nlohmann::json::array();
+  for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
+    for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
+      int converged = 0, diverged = 0;
+      for (int r = 0; r < s.seed_count; ++r) {
+        const EstimatorOutcome& o = cell_at(index, s, g, r).estimators.at(e);
+        converged += o.velocity.convergence_time.has_value();
+        diverged += o.diverged;
+      }
+      // The metric summaries are over the runs that did not diverge (their metrics are NaN).
+      rows.push_back({{"grid_index", g},
+                      {"parameters", grid_parameters(s.grid[g])},
+                      {"estimator", s.estimator_labels[e]},
+                      {"runs", s.seed_count},
+                      {"converged_fraction", static_cast<double>(converged) / s.seed_count},
+                      {"diverged_runs", diverged},
+                      {"rejected_measurements", summary_over(s, index, g, e, [](const EstimatorOutcome& o) {
+                         return static_cast<double>(o.rejected_measurements);
+                       })},
+                      {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
+                      {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
+                      {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
+    }
+  }
+  return rows;
+}
+
+nlohmann::json table_timings(const Scenario& s, const std::vector<CellResult>& cells) {
+  const std::vector<const CellResult*> index = index_cells(s, cells);
+  nlohmann::json timings = nlohmann::json::array();
+  for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
+    for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
+      timings.push_back({{"grid_index", g},
+                         {"estimator", s.estimator_labels[e]},
+                         {"ns_per_step", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.ns_per_step; })}});
+    }
+  }
+  return timings;
+}
+
+nlohmann::json build_table(const Scenario& s, const std::vector<CellResult>& cells, const nlohmann::json& run_info) {
+  nlohmann::json provenance = provenance_json();
+  provenance["run"] = run_info;
+  provenance["library_versions"] = {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                                                  "." + std::to_string(EIGEN_MINOR_VERSION)},
+                                    {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                                          std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                                          std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
+  return {{"schema", kTableSchema},
+          {"study", s.name},
+          {"provenance", provenance},
+          {"scenario", s.source},
+          {"seeds", {{"base", s.base_seed}, {"count", s.seed_count}, {"rule", "replicate r uses SplitMix64(base + r), the same for every grid point"}}},
+          {"grid_size", s.grid.size()},
+          {"rows", table_rows(s, cells)},
+          {"timings", table_timings(s, cells)}};
+}
+
+namespace {
+
+void check_summary(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  for (const char* field : {"mean", "std", "median", "q05", "q95"}) {
+    const nlohmann::json& v = r.required(field);
+    if (!v.is_null()) read_number(v, r.child_path(field));
+  }
+  r.integer("count", 0, 0, 1L << 40);
+  r.finish();
+}
+
+void check_error_summaries(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  for (const char* metric : {"convergence_time", "peak", "rms_after_convergence", "max_after_convergence"}) {
+    check_summary(r.required(metric), r.child_path(metric));
+  }
+  r.finish();
+}
+
+}  // namespace
+
+nlohmann::json parse_table(const std::string& text, const std::string& source_name) {
+  nlohmann::json table = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (table.is_discarded()) throw std::invalid_argument(source_name + ": not valid JSON");
+  JsonObjectReader r(table, source_name + ": $");
+  const std::string schema = r.string("schema");
+  if (schema != kTableSchema) {
+    throw JsonInputError(r.child_path("schema"), "expected \"" + std::string(kTableSchema) + "\", got \"" + schema + "\"");
+  }
+  r.string("study");
+  JsonObjectReader seeds = r.object("seeds");
+  seeds.integer("count", 1, 1, 1L << 40);
+  const nlohmann::json& rows = r.required("rows");
+  if (!rows.is_array()) throw JsonInputError(r.child_path("rows"), "expected an array of rows");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    JsonObjectReader row(rows[i], r.child_path("rows") + "[" + std::to_string(i) + "]");
+    row.integer("grid_index", 0, 0, 1L << 30);
+    const nlohmann::json& parameters = row.required("parameters");
+    if (!parameters.is_object()) throw JsonInputError(row.child_path("parameters"), "expected an object");
+    row.string("estimator");
+    row.integer("runs", 1, 1, 1L << 40);
+    const double fraction = row.number("converged_fraction");
+    if (fraction < 0 || fraction > 1) throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
+    row.integer("diverged_runs", 0, 0, 1L << 40);
+    check_summary(row.required("rejected_measurements"), row.child_path("rejected_measurements"));
+    check_error_summaries(row.required("velocity"), row.child_path("velocity"));
+    check_error_summaries(row.required("position"), row.child_path("position"));
+    check_summary(row.required("chattering"), row.child_path("chattering"));
+    row.finish();
+  }
+  return table;
+}
+
+nlohmann::json load_table(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the results table (does it exist?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_table(text.str(), path);
+}
+
+namespace {
+
+std::string cell(const nlohmann::json& summary, const char* field, const char* format) {
+  const nlohmann::json& v = summary.at(field);
+  if (v.is_null()) return "–";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v.get<double>());
+  return buffer;
+}
+
+}  // namespace
+
+std::string table_markdown(const nlohmann::json& table) {
+  std::ostringstream out;
+  // The column of rejected samples appears only in studies whose sensor had faults.
+  bool any_rejected = false;
+  for (const nlohmann::json& row : table.at("rows")) {
+    const nlohmann::json& mean = row.at("rejected_measurements").at("mean");
+    any_rejected = any_rejected || (!mean.is_null() && mean.get<double>() > 0.0);
+  }
+  out << "# " << table.at("study").get<std::string>() << "\n\n";
+  out << "Medians over " << table.at("seeds").at("count") << " seed(s), of the runs that did not diverge; "
+      << "e2 = velocity error, e1 = position error; t_conv = velocity convergence time; chattering = TV(x̂2)/TV(x2) "
+      << "after convergence" << (any_rejected ? "; rejected = samples refused as NaN, Inf or out of range" : "")
+      << ".\n";
+  int current_grid = -1;
+  for (const nlohmann::json& row : table.at("rows")) {
+    const int g = row.at("grid_index").get<int>();
+    if (g != current_grid) {
+      current_grid = g;
+      out << "\n";
+      if (!row.at("parameters").empty()) {
+        out << "**grid point " << g << ":**";
+        for (const auto& [path, value] : row.at("parameters").items()) out << " " << path << " = " << value.dump();
+        out << "\n\n";
+      }
+      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | chattering |"
+          << (any_rejected ? " rejected |" : "") << "\n";
+      out << "|---|---|---|---|---|---|---|---|---|---|" << (any_rejected ? "---|" : "") << "\n";
+    }
+    const nlohmann::json& v = row.at("velocity");
+    const nlohmann::json& p = row.at("position");
+    const long runs = row.at("runs").get<long>();
+    const long diverged = row.at("diverged_runs").get<long>();
+    char converged[64];
+    if (diverged == runs) {
+      std::snprintf(converged, sizeof converged, "diverged");
+    } else if (diverged > 0) {
+      std::snprintf(converged, sizeof converged, "%.0f %% (%ld of %ld diverged)",
+                    100.0 * row.at("converged_fraction").get<double>(), diverged, runs);
+    } else {
+      std::snprintf(converged, sizeof converged, "%.0f %%", 100.0 * row.at("converged_fraction").get<double>());
+    }
+    out << "| " << row.at("estimator").get<std::string>() << " | " << converged << " | "
+        << cell(v.at("convergence_time"), "median", "%.4g") << " | " << cell(v.at("peak"), "median", "%.3g") << " | "
+        << cell(v.at("rms_after_convergence"), "median", "%.3g") << " | " << cell(v.at("max_after_convergence"), "median", "%.3g")
+        << " | " << cell(p.at("peak"), "median", "%.3g") << " | " << cell(p.at("rms_after_convergence"), "median", "%.3g")
+        << " | " << cell(p.at("max_after_convergence"), "median", "%.3g") << " | "
+        << cell(row.at("chattering"), "median", "%.3g") << " |";
+    if (any_rejected) out << " " << cell(row.at("rejected_measurements"), "median", "%.0f") << " |";
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace stobench

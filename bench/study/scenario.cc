@@ -1,0 +1,182 @@
+#include "bench/study/scenario.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "bench/study/case_spec.h"
+#include "bench/io/json_reader.h"
+
+namespace stobench {
+namespace {
+
+constexpr int kMaxGridPoints = 100000;
+constexpr int kMaxSeeds = 1000000;
+
+struct SweepAxis {
+  std::string path;
+  nlohmann::json::json_pointer pointer;
+  std::vector<double> values;
+};
+
+std::vector<double> read_axis_values(const nlohmann::json& spec, const std::string& path) {
+  if (spec.is_array()) {
+    if (spec.empty()) throw JsonInputError(path, "empty sweep: give at least one value");
+    std::vector<double> values;
+    for (std::size_t i = 0; i < spec.size(); ++i) values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
+    return values;
+  }
+  JsonObjectReader r(spec, path);
+  const double from = r.number("from"), to = r.number("to");
+  const long count = r.integer("count", 0, 1, kMaxGridPoints);
+  if (count == 0) throw JsonInputError(r.child_path("count"), "missing; give the number of values (>= 1)");
+  const std::string spacing = r.choice("spacing", {"linear", "log"}, "linear");
+  r.finish();
+  if (spacing == "log" && !(from > 0 && to > 0)) {
+    throw JsonInputError(path, "a log spacing needs from > 0 and to > 0");
+  }
+  std::vector<double> values;
+  for (long i = 0; i < count; ++i) {
+    const double s = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
+    // The end points are exact, so a swept value reads as written.
+    values.push_back(i == 0           ? from
+                     : i == count - 1 ? to
+                     : spacing == "log" ? from * std::pow(to / from, s)
+                                        : from + s * (to - from));
+  }
+  return values;
+}
+
+/// The paths of every numeric leaf, for "did you mean" on a misspelt sweep path.
+void numeric_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
+  if (j.is_number()) out.push_back(prefix);
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) numeric_paths(v, prefix.empty() ? k : prefix + "." + k, out);
+  }
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) numeric_paths(j[i], prefix + "[" + std::to_string(i) + "]", out);
+  }
+}
+
+}  // namespace
+
+nlohmann::json::json_pointer sweep_path_pointer(const std::string& path, const std::string& where) {
+  const auto bad = [&] {
+    return JsonInputError(where, "ill-formed sweep path \"" + path +
+                                     "\"; write it like sampling.delta or estimators[0].params.alpha");
+  };
+  std::string pointer;
+  std::stringstream segments(path);
+  std::string segment;
+  while (std::getline(segments, segment, '.')) {
+    const std::size_t bracket = segment.find('[');
+    const std::string name = segment.substr(0, bracket);
+    if (name.empty() || name.find_first_of("]/~") != std::string::npos) throw bad();
+    pointer += "/" + name;
+    for (std::size_t i = bracket; i != std::string::npos && i < segment.size();) {
+      const std::size_t close = segment.find(']', i);
+      if (segment[i] != '[' || close == std::string::npos || close == i + 1) throw bad();
+      const std::string index = segment.substr(i + 1, close - i - 1);
+      if (index.find_first_not_of("0123456789") != std::string::npos) throw bad();
+      pointer += "/" + index;
+      i = close + 1;
+    }
+  }
+  if (pointer.empty() || path.back() == '.') throw bad();
+  return nlohmann::json::json_pointer(pointer);
+}
+
+std::uint64_t replicate_seed(std::uint64_t base, int replicate) {
+  // SplitMix64 (Steele, Lea, Flood 2014): a portable, well-mixed function of base + r.
+  std::uint64_t z = base + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(replicate) + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+Scenario parse_scenario(const nlohmann::json& document, const std::string& source_name) {
+  const std::string root = source_name + ": $";
+  JsonObjectReader top(document, root);
+  const std::string schema = top.string("schema");
+  if (schema != kScenarioSchema) {
+    throw JsonInputError(top.child_path("schema"), "expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema + "\"");
+  }
+  Scenario s;
+  s.source = document;
+  s.name = top.string("name");
+  if (s.name.empty() || s.name.find_first_of("/\\ \t\n") != std::string::npos) {
+    throw JsonInputError(top.child_path("name"), "expected a non-empty name without spaces or slashes (it names the output files)");
+  }
+  if (const nlohmann::json* seeds = top.optional("seeds")) {
+    JsonObjectReader r(*seeds, top.child_path("seeds"));
+    const nlohmann::json& base = r.required("base");
+    if (!base.is_number_unsigned() && !(base.is_number_integer() && base.get<std::int64_t>() >= 0)) {
+      throw JsonInputError(r.child_path("base"), "expected a whole number >= 0 (a 64-bit seed), got " + json_snippet(base));
+    }
+    s.base_seed = base.get<std::uint64_t>();
+    s.seed_count = static_cast<int>(r.integer("count", 1, 1, kMaxSeeds));
+    r.finish();
+  }
+
+  std::vector<SweepAxis> axes;
+  nlohmann::json base = document;
+  base.erase("sweep");
+  if (const nlohmann::json* sweep = top.optional("sweep")) {
+    const std::string sweep_path = top.child_path("sweep");
+    if (!sweep->is_object()) throw JsonInputError(sweep_path, "expected an object of {\"path\": [values...]}");
+    if (sweep->empty()) throw JsonInputError(sweep_path, "empty sweep: remove it, or name at least one parameter");
+    std::vector<std::string> known;
+    numeric_paths(base, "", known);
+    for (const auto& [path, values] : sweep->items()) {
+      const std::string where = sweep_path + "[\"" + path + "\"]";
+      SweepAxis axis{path, sweep_path_pointer(path, where), read_axis_values(values, where)};
+      // A swept field must be in the scenario with a number (its value when not swept), so a
+      // misspelt path is caught here rather than silently adding a key.
+      if (!base.contains(axis.pointer) || !base.at(axis.pointer).is_number()) {
+        std::string message = "no numeric field \"" + path + "\" in the scenario (give it a value there to sweep it)";
+        if (auto near = closest_match(path, known)) message += " (did you mean \"" + *near + "\"?)";
+        throw JsonInputError(where, message);
+      }
+      axes.push_back(std::move(axis));
+    }
+  }
+  // The grid, last axis fastest.
+  std::size_t total = 1;
+  for (const SweepAxis& a : axes) {
+    total *= a.values.size();
+    if (total > kMaxGridPoints) throw JsonInputError(top.child_path("sweep"), "the grid has more than 100000 points");
+  }
+  for (std::size_t g = 0; g < total; ++g) {
+    GridPoint point{{}, base};
+    std::size_t rest = g;
+    std::vector<std::pair<std::string, double>> reversed;
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      const double v = axes[a].values[rest % axes[a].values.size()];
+      rest /= axes[a].values.size();
+      point.scenario[axes[a].pointer] = v;
+      reversed.emplace_back(axes[a].path, v);
+    }
+    point.overrides.assign(reversed.rbegin(), reversed.rend());
+    std::string where = root;
+    if (!axes.empty()) where = source_name + " (grid point " + std::to_string(g) + "): $";
+    check_case(parse_case(point.scenario, where));
+    s.grid.push_back(std::move(point));
+  }
+  // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
+  for (const EstimatorSpec& e : parse_case(s.grid.front().scenario, root).estimators) s.estimator_labels.push_back(e.label);
+  return s;
+}
+
+nlohmann::json read_json_document(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open the file (does it exist?)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
+  }
+}
+
+Scenario load_scenario(const std::string& path) { return parse_scenario(read_json_document(path), path); }
+
+}  // namespace stobench

@@ -1,0 +1,55 @@
+#pragma once
+// Running a study: the grid × seeds cells in parallel, each written atomically to its own file as
+// it finishes, so an interrupted or killed study resumes where it stopped, and shards of one study
+// run on different machines join into the table a single machine would have written.
+//
+// Layout of the output directory OUT/NAME/:
+//   scenario.json      the scenario as given (a rerun into the same directory must match it)
+//   cells/g<G>_r<R>.json  one finished cell (grid point G, replicate R)
+//   table.json         the results table, once every cell is there
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "bench/study/cell_runner.h"
+#include "bench/study/scenario.h"
+
+namespace stobench {
+
+/// Shard i of N (0 <= i < N): the cells whose index modulo N is i.
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+/// Parses "i/N"; throws std::invalid_argument with the expected form.
+Shard parse_shard(const std::string& text);
+
+struct StudyOptions {
+  std::string out_dir = "results";
+  int threads = 0;  ///< 0: every hardware thread
+  Shard shard{};
+  bool progress = false;
+  const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT) to stop after the cells running now
+};
+
+struct StudyOutcome {
+  std::string study_dir;
+  long cells_in_shard = 0;
+  long cells_resumed = 0;  ///< found finished on disk and not rerun
+  long cells_run = 0;
+  bool interrupted = false;
+  std::string table_path;  ///< empty unless every cell of the study is on disk
+};
+
+StudyOutcome run_study(const Scenario& scenario, const StudyOptions& options);
+
+/// Reads every finished cell in study_dir/cells (errors name the file).
+std::vector<CellResult> read_cells(const std::string& study_dir);
+
+/// Joins shard directories of one study into a table at out_path (errors if they are of different
+/// studies or cells are missing).
+void merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path);
+
+}  // namespace stobench

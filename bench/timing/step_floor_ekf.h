@@ -1,0 +1,152 @@
+#pragma once
+// The floor of the EKF step-cost benchmarks: the extended Kalman filter of
+// estimators/extended_kalman_filter.h (default configuration: state (q, q̇), no friction
+// augmentation) written by hand as n scalar 2-state filters on plain doubles, with the
+// covariance kept as its three distinct entries (a symmetric update), the RK4 transition and its
+// Jacobian propagated by hand instead of by automatic differentiation.
+//
+// For n uncoupled coordinates (bench/timing/decoupled_pendulum_model.h) with diagonal P0, R and
+// block-diagonal Q, the filter's 2n × 2n covariance stays block diagonal, so n scalar filters are
+// the same math as the full filter.
+//
+// Per coordinate, with f(q, v) = (u − (M g L/2) sin q − Vs v) / J:
+//   update:    K = P⁻ Hᵀ / (p11 + r), x += K (y − q), P⁺ = (I − K H) P⁻ (I − K H)ᵀ + r K Kᵀ (Joseph);
+//   propagate: x⁻ = RK4(x, u, δ), F = ∂RK4/∂x, P⁻ = F P⁺ Fᵀ + Q,
+//              Q = q_v [[δ³/3, δ²/2], [δ²/2, δ]] (white acceleration, Bar-Shalom et al. §6.2.2).
+
+#include <cmath>
+
+#include "bench/timing/step_floors_linear.h"
+#include "estimators/extended_kalman_filter.h"
+
+namespace stobench {
+
+template <int N>
+class EkfFloor {
+ public:
+  static constexpr int kDim = N;
+
+  EkfFloor(const EkfParams<N>& params, double delta, const DecoupledPendulumModel<N>& m)
+      : model_(m), delta_(delta), inverse_inertia_(1.0 / m.inertia()) {
+    for (int j = 0; j < N; ++j) {
+      const double qv = params.acceleration_density[j];
+      r_[j] = params.measurement_variance[j];
+      p0_[j][0] = params.initial_position_variance[j];
+      p0_[j][2] = params.initial_velocity_variance[j];
+      q_[j][0] = qv * delta * delta * delta / 3.0;
+      q_[j][1] = qv * delta * delta / 2.0;
+      q_[j][2] = qv * delta;
+    }
+  }
+
+  void reset(const Estimate<N>& x0) {
+    for (int j = 0; j < N; ++j) {
+      x_[j][0] = x0.q[j];
+      x_[j][1] = x0.qdot[j];
+      p_[j][0] = p0_[j][0];
+      p_[j][1] = 0.0;
+      p_[j][2] = p0_[j][2];
+    }
+  }
+
+  void step(const Sample<N>& s) {
+    for (int j = 0; j < N; ++j) {
+      update(j, s.y[j]);
+      propagate(j, s.u[j]);
+    }
+  }
+
+  double q(int j) const { return q_est_[j]; }
+  double qdot(int j) const { return qdot_est_[j]; }
+  /// The prior covariance after the last step: p11, p12, p22.
+  const double* covariance(int j) const { return p_[j]; }
+
+ private:
+  void update(int j, double y) {
+    double* x = x_[j];
+    double* p = p_[j];
+    const double inverse_s = 1.0 / (p[0] + r_[j]);
+    const double k1 = p[0] * inverse_s, k2 = p[1] * inverse_s;
+    const double e = y - x[0];
+    x[0] += k1 * e;
+    x[1] += k2 * e;
+    // Joseph form with I − K H = [[1 − k1, 0], [−k2, 1]].
+    const double a = 1.0 - k1;
+    const double r = r_[j];
+    const double p11 = a * a * p[0] + r * k1 * k1;
+    const double p12 = a * (p[1] - k2 * p[0]) + r * k1 * k2;
+    const double p22 = p[2] - 2.0 * k2 * p[1] + k2 * k2 * p[0] + r * k2 * k2;
+    p[0] = p11;
+    p[1] = p12;
+    p[2] = p22;
+    q_est_[j] = x[0];
+    qdot_est_[j] = x[1];
+  }
+
+  /// The state derivative (q̇, f) at (q, v) and its Jacobian applied to the tangent columns
+  /// (tq, tv): d(q̇) = tv, d(f) = (−(MgL/2) cos q tq − Vs tv) / J.
+  struct Stage {
+    double dq, dv;          // derivative
+    double dq_t[2], dv_t[2];  // its tangents, one per initial-state direction
+  };
+
+  Stage derivative(double q, double v, const double tq[2], const double tv[2], double u) const {
+    const double sin_q = std::sin(q), cos_q = std::cos(q);
+    const double g = model_.gravity_torque, c = model_.viscous;
+    Stage st;
+    st.dq = v;
+    st.dv = ((u - g * sin_q) - c * v) * inverse_inertia_;
+    for (int i = 0; i < 2; ++i) {
+      st.dq_t[i] = tv[i];
+      st.dv_t[i] = (-(cos_q * tq[i]) * g - tv[i] * c) * inverse_inertia_;
+    }
+    return st;
+  }
+
+  void propagate(int j, double u) {
+    double* x = x_[j];
+    const double h = delta_;
+    // RK4 on the state and, column by column, on the tangent matrix ∂x/∂x0 (the identity at x).
+    const double t_identity_q[2] = {1.0, 0.0}, t_identity_v[2] = {0.0, 1.0};
+    const Stage k1 = derivative(x[0], x[1], t_identity_q, t_identity_v, u);
+    double tq[2], tv[2];
+    const auto advance = [&](const Stage& k, double step, double& q, double& v) {
+      q = x[0] + step * k.dq;
+      v = x[1] + step * k.dv;
+      for (int i = 0; i < 2; ++i) {
+        tq[i] = t_identity_q[i] + step * k.dq_t[i];
+        tv[i] = t_identity_v[i] + step * k.dv_t[i];
+      }
+    };
+    double q, v;
+    advance(k1, 0.5 * h, q, v);
+    const Stage k2 = derivative(q, v, tq, tv, u);
+    advance(k2, 0.5 * h, q, v);
+    const Stage k3 = derivative(q, v, tq, tv, u);
+    advance(k3, h, q, v);
+    const Stage k4 = derivative(q, v, tq, tv, u);
+    const double w = h / 6.0;
+    x[0] += w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    x[1] += w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+    double f[2][2];
+    for (int i = 0; i < 2; ++i) {
+      f[0][i] = t_identity_q[i] + w * (k1.dq_t[i] + 2.0 * k2.dq_t[i] + 2.0 * k3.dq_t[i] + k4.dq_t[i]);
+      f[1][i] = t_identity_v[i] + w * (k1.dv_t[i] + 2.0 * k2.dv_t[i] + 2.0 * k3.dv_t[i] + k4.dv_t[i]);
+    }
+    // P⁻ = F P Fᵀ + Q on the three distinct entries.
+    double* p = p_[j];
+    const double fp00 = f[0][0] * p[0] + f[0][1] * p[1], fp01 = f[0][0] * p[1] + f[0][1] * p[2];
+    const double fp10 = f[1][0] * p[0] + f[1][1] * p[1], fp11 = f[1][0] * p[1] + f[1][1] * p[2];
+    p[0] = fp00 * f[0][0] + fp01 * f[0][1] + q_[j][0];
+    p[1] = fp00 * f[1][0] + fp01 * f[1][1] + q_[j][1];
+    p[2] = fp10 * f[1][0] + fp11 * f[1][1] + q_[j][2];
+  }
+
+  PendulumFloorModel model_;
+  double delta_, inverse_inertia_;
+  double r_[N], p0_[N][3] = {}, q_[N][3];
+  double x_[N][2], p_[N][3];
+  double q_est_[N], qdot_est_[N];
+};
+
+}  // namespace stobench

@@ -1,0 +1,837 @@
+#include "identification/friction_identification.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "estimators/parameter_checks.h"
+#include "plants/coulomb_viscous_friction.h"
+#include "plants/friction_joint.h"
+#include "estimators/sign.h"
+#include "plants/stribeck_friction.h"
+
+namespace stobench {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Continuity is a constraint, enforced as a residual this many times heavier than a position
+// residual: large enough that the segments form one trajectory, small enough for conditioning.
+constexpr double kContinuityWeight = 1e3;
+// The Stribeck velocity's starting value, as a fraction of the largest logged speed.
+constexpr double kStribeckVelocityStart = 0.1;
+// 1.4826 × MAD is the standard deviation for Gaussian residuals (Huber 1981, §5.1).
+constexpr double kMadToSigma = 1.4826;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+ResidualStatistics statistics(const std::vector<double>& r) {
+  ResidualStatistics s;
+  s.count = static_cast<long>(r.size());
+  if (r.empty()) return s;
+  std::vector<double> a(r.size());
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    a[i] = std::abs(r[i]);
+    sum2 += r[i] * r[i];
+    s.max_abs = std::max(s.max_abs, a[i]);
+  }
+  s.rms = std::sqrt(sum2 / r.size());
+  s.robust_sigma = kMadToSigma * median(a);
+  for (double x : a) s.beyond_3_sigma += x > 3.0 * s.robust_sigma ? 1 : 0;
+  return s;
+}
+
+/// The quadratic Savitzky–Golay smoother on a uniform grid: the least-squares parabola through
+/// samples k−m..k+m, written in the orthogonal basis 1, i, i² − m(m+1)/3, gives
+///   v_k = Σ i y_{k+i} / (h Σ i²),   a_k = 2 Σ p2(i) y_{k+i} / (h² Σ p2(i)²).
+/// Valid for k in [m, n − m); the ends are left NaN.
+void savitzky_golay(const std::vector<double>& y, double h, int m, std::vector<double>& v, std::vector<double>& a) {
+  const long n = static_cast<long>(y.size());
+  v.assign(n, kNaN);
+  a.assign(n, kNaN);
+  const double mean_i2 = m * (m + 1) / 3.0;
+  double s1 = 0.0, s2 = 0.0;
+  for (int i = -m; i <= m; ++i) {
+    s1 += i * i;
+    s2 += (i * i - mean_i2) * (i * i - mean_i2);
+  }
+  for (long k = m; k < n - m; ++k) {
+    double num1 = 0.0, num2 = 0.0;
+    for (int i = -m; i <= m; ++i) {
+      num1 += i * y[k + i];
+      num2 += (i * i - mean_i2) * y[k + i];
+    }
+    v[k] = num1 / (h * s1);
+    a[k] = 2.0 * num2 / (h * h * s2);
+  }
+}
+
+/// The Hampel identifier (Hampel 1974; Pearson 2002): a sample further than 3 robust sigmas
+/// (1.4826 × MAD) from the median of its 2m+1 neighbours is replaced by that median. Only the
+/// smoother sees the result: one spike would otherwise spread over 2m+1 accelerations.
+std::vector<double> hampel_filter(const std::vector<double>& y, int m) {
+  const long n = static_cast<long>(y.size());
+  std::vector<double> out = y, window, deviation;
+  for (long k = m; k < n - m; ++k) {
+    window.assign(y.begin() + (k - m), y.begin() + (k + m + 1));
+    const double med = median(window);
+    deviation.resize(window.size());
+    for (std::size_t i = 0; i < window.size(); ++i) deviation[i] = std::abs(window[i] - med);
+    if (std::abs(y[k] - med) > 3.0 * kMadToSigma * median(deviation)) out[k] = med;
+  }
+  return out;
+}
+
+template <class Law>
+Law make_law(const IdentificationOptions& o) {
+  Law law{};
+  if constexpr (requires { law.shape; }) law.shape = o.stribeck_shape;
+  return law;
+}
+
+/// θ = [friction parameters..., J, G, c].
+template <class Law>
+struct Layout {
+  static constexpr int kFriction = Law::kParameterCount;
+  static constexpr int kInertia = kFriction;
+  static constexpr int kGravity = kFriction + 1;
+  static constexpr int kOffset = kFriction + 2;
+  static constexpr int kSize = kFriction + 3;
+};
+
+/// The residual of the equation error over samples [begin, end).
+template <class Law>
+struct EquationErrorCost {
+  const Law* law;
+  const double* y;
+  const double* v;
+  const double* a;
+  const double* u;
+  const double* w;  ///< per-sample square-root weights (IRLS for the robust loss)
+  long begin, end;
+  SignFunction sgn;
+
+  template <typename T>
+  bool operator()(const T* theta, T* r) const {
+    using std::sin;
+    using L = Layout<Law>;
+    const auto friction = law->with_parameters(theta);
+    for (long k = begin; k < end; ++k) {
+      const T vk(v[k]);
+      // J a_k + P(v_k) + G sin y_k + c = (u_{k−1} + u_k)/2 (the held inputs either side of t_k).
+      r[k - begin] = T(w[k]) * (theta[L::kInertia] * a[k] + friction.force(vk, sgn) +
+                                theta[L::kGravity] * sin(T(y[k])) + theta[L::kOffset] - T(0.5 * (u[k - 1] + u[k])));
+    }
+    return true;
+  }
+};
+
+/// One shooting segment: RK4 of J q̈ = u − P_d(q̇) − G sin q − c from its own initial state, with
+/// the dry force of the segment's sliding direction d.
+template <class Law>
+struct SegmentCost {
+  const Law* law;
+  const double* y;
+  const double* u;
+  const double* w;  ///< per-sample square-root weights (IRLS for the robust loss)
+  long begin, length;
+  double h;  ///< the sample interval
+  int substeps;
+  int direction;
+
+  template <typename T>
+  void simulate(const T* x0, const T* theta, T* residuals, T* end_state) const {
+    using std::sin;
+    using L = Layout<Law>;
+    const auto friction = law->with_parameters(theta);
+    const T inv_j = T(1.0) / theta[L::kInertia];
+    const auto acc = [&](const T& q, const T& v, double uk) {
+      return (T(uk) - friction.sliding_force(v, direction) - theta[L::kGravity] * sin(q) - theta[L::kOffset]) * inv_j;
+    };
+    T q = x0[0], v = x0[1];
+    const double dt = h / substeps;
+    for (long i = 0; i < length; ++i) {
+      residuals[i] = T(w[begin + i]) * (q - T(y[begin + i]));
+      const double uk = u[begin + i];  // zero-order hold over [t_k, t_k+1)
+      for (int s = 0; s < substeps; ++s) {
+        const T a1 = acc(q, v, uk);
+        const T v2 = v + T(0.5 * dt) * a1;
+        const T a2 = acc(q + T(0.5 * dt) * v, v2, uk);
+        const T v3 = v + T(0.5 * dt) * a2;
+        const T a3 = acc(q + T(0.5 * dt) * v2, v3, uk);
+        const T v4 = v + T(dt) * a3;
+        const T a4 = acc(q + T(dt) * v3, v4, uk);
+        q = q + T(dt / 6.0) * (v + T(2.0) * v2 + T(2.0) * v3 + v4);
+        v = v + T(dt / 6.0) * (a1 + T(2.0) * a2 + T(2.0) * a3 + a4);
+      }
+    }
+    end_state[0] = q;
+    end_state[1] = v;
+  }
+
+  template <typename T>
+  bool operator()(const T* x0, const T* theta, T* r) const {
+    T end[2];
+    simulate(x0, theta, r, end);
+    return true;
+  }
+
+  /// With continuity to the next segment's initial state (velocity scaled by the segment's
+  /// duration to position units).
+  template <typename T>
+  bool operator()(const T* x0, const T* x_next, const T* theta, T* r) const {
+    T end[2];
+    simulate(x0, theta, r, end);
+    r[length] = T(kContinuityWeight) * (end[0] - x_next[0]);
+    r[length + 1] = T(kContinuityWeight * h * length) * (end[1] - x_next[1]);
+    return true;
+  }
+};
+
+/// The robust loss as iteratively reweighted least squares: a loss on a block of residuals
+/// would weigh the block's whole squared norm, but each sample must be weighed on its own, and a
+/// segment's residuals share one integration. So the weights sqrt(ρ'(r²)) of Ceres's own loss are
+/// frozen for a solve and refreshed from its residuals (Holland and Welsch 1977).
+void irls_weights(RobustLoss loss, double scale, const std::vector<double>& r, const std::vector<long>& index,
+                  std::vector<double>& w) {
+  std::unique_ptr<ceres::LossFunction> rho;
+  if (loss == RobustLoss::kHuber) rho = std::make_unique<ceres::HuberLoss>(scale);
+  if (loss == RobustLoss::kCauchy) rho = std::make_unique<ceres::CauchyLoss>(scale);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    double out[3] = {0.0, 1.0, 0.0};
+    if (rho) rho->Evaluate(r[i] * r[i], out);
+    w[index[i]] = std::sqrt(out[1]);
+  }
+}
+
+/// The loss scale from residuals' robust σ: Huber's 1.345 σ and the Cauchy 2.385 σ give 95 %
+/// efficiency at Gaussian residuals (Holland and Welsch 1977).
+double loss_scale(const IdentificationOptions& o, double robust_sigma, double floor) {
+  if (o.loss_scale > 0.0) return o.loss_scale;
+  const double c = o.loss == RobustLoss::kCauchy ? 2.385 : 1.345;
+  return std::max(c * robust_sigma, floor);
+}
+
+/// Huber's sandwich factor E[ψ(r)²] / E[ψ'(r)]² (the residual variance for plain least squares),
+/// so that covariance = factor × (JᵀJ)⁻¹ without the loss (Huber 1981, §7.6).
+double variance_factor(const std::vector<double>& r, RobustLoss loss, double c, int dof_removed) {
+  double psi2 = 0.0, dpsi = 0.0;
+  for (double x : r) {
+    if (loss == RobustLoss::kHuber) {
+      psi2 += std::min(x * x, c * c);
+      dpsi += std::abs(x) < c ? 1.0 : 0.0;
+    } else if (loss == RobustLoss::kCauchy) {
+      const double s = 1.0 + (x / c) * (x / c);
+      psi2 += x * x / (s * s);
+      dpsi += (2.0 - s) / (s * s);
+    } else {
+      psi2 += x * x;
+      dpsi += 1.0;
+    }
+  }
+  const double m = static_cast<double>(r.size());
+  const double dof = std::max(1.0, m - dof_removed);
+  if (dpsi <= 0.0) return std::numeric_limits<double>::infinity();
+  return (psi2 / dof) / ((dpsi / m) * (dpsi / m));
+}
+
+FitStage solve(const std::string& name, ceres::Problem& problem, const IdentificationOptions& o) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = o.max_iterations;
+  so.num_threads = o.threads;
+  // Tight enough that noise-free logs give the parameters to ~1e-10 relative.
+  so.function_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Solve(so, &problem, &summary);
+  FitStage stage;
+  stage.name = name;
+  stage.report = summary.BriefReport();
+  stage.termination = summary.message;
+  stage.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  stage.initial_cost = summary.initial_cost;
+  stage.final_cost = summary.final_cost;
+  stage.usable = summary.IsSolutionUsable();
+  stage.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!stage.usable) throw std::runtime_error("identification: " + name + " failed: " + summary.message);
+  return stage;
+}
+
+template <class Law>
+class JointFit {
+ public:
+  using L = Layout<Law>;
+
+  JointFit(const MotionLog& log, int joint, const IdentificationOptions& o)
+      : log_(log), joint_(joint), o_(o), law_(make_law<Law>(o)), y_(log.q[joint]), u_(log.u[joint]) {
+    result_.joint = joint;
+    savitzky_golay(o.loss == RobustLoss::kNone ? y_ : hampel_filter(y_, o.smoother_half_width), log.step,
+                   o.smoother_half_width, v_, a_);
+    if (!log.qdot.empty()) {
+      for (long k = 0; k < log.samples(); ++k) v_[k] = log.qdot[joint][k];
+    }
+    for (long k = o.smoother_half_width; k < log.samples() - o.smoother_half_width; ++k) {
+      v_max_ = std::max(v_max_, std::abs(v_[k]));
+    }
+    require(v_max_ > 0.0, "identification: joint " + std::to_string(joint) + " never moves in the log");
+    init_theta();
+  }
+
+  JointIdentification run() {
+    equation_error();
+    if (o_.simulation_error) simulation_error();
+    covariance();
+    f_plus_and_gains();
+    return std::move(result_);
+  }
+
+ private:
+  void init_theta() {
+    double u_rms = 0.0;
+    for (double x : u_) u_rms += x * x;
+    u_rms = std::sqrt(u_rms / u_.size());
+    // Starting values only: the equation error is linear in all but vs and the sign width.
+    std::vector<double> p(Law::kParameterCount, 0.1 * u_rms);
+    Law start = law_.with_parameters(p.data());
+    if constexpr (requires { start.stribeck_velocity; }) start.stribeck_velocity = kStribeckVelocityStart * v_max_;
+    start.to_parameters(theta_.data());
+    theta_[L::kInertia] = o_.inertia;
+    theta_[L::kGravity] = 0.0;
+    theta_[L::kOffset] = 0.0;
+  }
+
+  void configure_theta(ceres::Problem& problem) {
+    double* theta = theta_.data();
+    problem.AddParameterBlock(theta, L::kSize);
+    std::vector<int> fixed;
+    if (!o_.fit_inertia) fixed.push_back(L::kInertia);
+    if (!o_.fit_gravity) fixed.push_back(L::kGravity);
+    if (!o_.fit_offset) fixed.push_back(L::kOffset);
+    if (!fixed.empty()) problem.SetManifold(theta, new ceres::SubsetManifold(L::kSize, fixed));
+    for (int i = 0; i < Law::kParameterCount; ++i) {
+      problem.SetParameterLowerBound(theta, i, Law::kParameterLowerBounds[i]);
+    }
+    // J > 0: a tiny fraction of the start keeps 1/J finite inside the shooting cost.
+    if (o_.fit_inertia) problem.SetParameterLowerBound(theta, L::kInertia, 1e-9 * o_.inertia);
+  }
+
+  int free_parameters() const {
+    return Law::kParameterCount + (o_.fit_inertia ? 1 : 0) + (o_.fit_gravity ? 1 : 0) + (o_.fit_offset ? 1 : 0);
+  }
+
+  // ---- 1. Equation error ------------------------------------------------------------------
+
+  EquationErrorCost<Law>* equation_cost(long b, long e, const SignFunction& sgn, const std::vector<double>& w) const {
+    return new EquationErrorCost<Law>{&law_, y_.data(), v_.data(), a_.data(), u_.data(), w.data(), b, e, sgn};
+  }
+
+  /// Unweighted residuals [N m] on the smoother's valid range, and their sample indices.
+  std::vector<double> equation_residuals(const SignFunction& sgn, std::vector<long>* index = nullptr) const {
+    const long m = o_.smoother_half_width, n = log_.samples();
+    const std::vector<double> ones(n, 1.0);
+    std::unique_ptr<EquationErrorCost<Law>> cost(equation_cost(m, n - m, sgn, ones));
+    std::vector<double> r(n - 2 * m);
+    (*cost)(theta_.data(), r.data());
+    if (index) {
+      index->resize(r.size());
+      for (long k = m; k < n - m; ++k) (*index)[k - m] = k;
+    }
+    return r;
+  }
+
+  void add_equation_blocks(ceres::Problem& problem, const SignFunction& sgn, const std::vector<double>& w) {
+    constexpr long kChunk = 256;  // residuals per block: few blocks, small Jacobians
+    const long m = o_.smoother_half_width, n = log_.samples();
+    for (long b = m; b < n - m; b += kChunk) {
+      const long e = std::min(b + kChunk, n - m);
+      auto* cost = new ceres::AutoDiffCostFunction<EquationErrorCost<Law>, ceres::DYNAMIC, L::kSize>(
+          equation_cost(b, e, sgn, w), static_cast<int>(e - b));
+      problem.AddResidualBlock(cost, nullptr, theta_.data());
+    }
+  }
+
+  void equation_error() {
+    require(log_.samples() > 2 * o_.smoother_half_width + free_parameters(),
+            "identification: the log has " + std::to_string(log_.samples()) +
+                " samples, too few for the smoother's window of " + std::to_string(2 * o_.smoother_half_width + 1) +
+                " and " + std::to_string(free_parameters()) + " parameters");
+    std::vector<double> w(log_.samples(), 1.0);
+    const int refinements = o_.loss == RobustLoss::kNone ? 0 : 2;
+    for (int s = 0; s < o_.annealing_steps + refinements; ++s) {
+      // w = max|v| × 10^{-1.5 - s/2}: wide at first for a smooth start, then sharper; the last
+      // width is kept for the reweighting passes of the robust loss.
+      const double width = v_max_ * std::pow(10.0, -1.5 - 0.5 * std::min(s, o_.annealing_steps - 1));
+      const SignFunction sgn = SignFunction::tanh(width);
+      ceres::Problem problem;
+      configure_theta(problem);
+      add_equation_blocks(problem, sgn, w);
+      result_.stages.push_back(solve("equation_error, tanh width " + describe_value(width), problem, o_));
+      std::vector<long> index;
+      const std::vector<double> r = equation_residuals(sgn, &index);
+      result_.equation_residuals = statistics(r);
+      ee_scale_ = loss_scale(o_, result_.equation_residuals.robust_sigma, 1e-12 * (result_.equation_residuals.rms + 1e-300));
+      irls_weights(o_.loss, ee_scale_, r, index, w);
+      sign_ = sgn;
+    }
+  }
+
+  // ---- 2. Simulation error, multiple shooting ---------------------------------------------
+
+  struct Segment {
+    long begin, length;
+    int direction;
+    bool linked;  ///< its end meets the next segment's start
+  };
+
+  void find_segments() {
+    const long n = log_.samples(), m = o_.smoother_half_width;
+    const double margin = o_.sliding_margin * v_max_;
+    for (long b = 0; b + 1 < n; b += o_.segment_length) {
+      ++result_.segments;
+      const long len = std::min<long>(o_.segment_length, n - b);
+      // The smoother's ends are NaN: those samples are judged by the nearest valid velocity.
+      int dir = 0;
+      bool sliding = len >= 2;
+      for (long k = b; k <= std::min(b + len, n - 1) && sliding; ++k) {
+        const double v = v_[std::clamp(k, m, n - m - 1)];
+        const int d = v > margin ? 1 : v < -margin ? -1 : 0;
+        if (d == 0 || (dir != 0 && d != dir)) sliding = false;
+        dir = d;
+      }
+      if (!sliding) continue;
+      if (!segments_.empty()) segments_.back().linked = segments_.back().begin + segments_.back().length == b;
+      segments_.push_back({b, len, dir, false});
+      states_.push_back({y_[b], v_[std::clamp(b, m, n - m - 1)]});
+    }
+    result_.sliding_segments = static_cast<long>(segments_.size());
+    require(!segments_.empty(), "identification: joint " + std::to_string(joint_) +
+                                    " has no sliding segment (|v| > sliding_margin × max|v| throughout); lower "
+                                    "sliding_margin or segment_length");
+  }
+
+  SegmentCost<Law>* segment_cost(const Segment& seg, const std::vector<double>& w) const {
+    return new SegmentCost<Law>{&law_,      y_.data(), u_.data(),   w.data(),     seg.begin,
+                                seg.length, log_.step, o_.substeps, seg.direction};
+  }
+
+  void build_simulation_problem(ceres::Problem& problem, const std::vector<double>& w) {
+    configure_theta(problem);
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+      const Segment& seg = segments_[s];
+      if (seg.linked) {
+        auto* cost = new ceres::AutoDiffCostFunction<SegmentCost<Law>, ceres::DYNAMIC, 2, 2, L::kSize>(
+            segment_cost(seg, w), static_cast<int>(seg.length + 2));
+        problem.AddResidualBlock(cost, nullptr, states_[s].data(), states_[s + 1].data(), theta_.data());
+      } else {
+        auto* cost = new ceres::AutoDiffCostFunction<SegmentCost<Law>, ceres::DYNAMIC, 2, L::kSize>(
+            segment_cost(seg, w), static_cast<int>(seg.length));
+        problem.AddResidualBlock(cost, nullptr, states_[s].data(), theta_.data());
+      }
+    }
+  }
+
+  /// Unweighted position residuals [rad] of the sliding segments, and their sample indices.
+  std::vector<double> position_residuals(std::vector<long>& index) {
+    std::vector<double> r;
+    index.clear();
+    result_.simulated_position.assign(log_.samples(), kNaN);
+    const std::vector<double> ones(log_.samples(), 1.0);
+    for (std::size_t s = 0; s < segments_.size(); ++s) {
+      const Segment& seg = segments_[s];
+      std::unique_ptr<SegmentCost<Law>> f(segment_cost(seg, ones));
+      std::vector<double> rs(seg.length);
+      double end[2];
+      f->simulate(states_[s].data(), theta_.data(), rs.data(), end);
+      for (long i = 0; i < seg.length; ++i) {
+        r.push_back(rs[i]);
+        index.push_back(seg.begin + i);
+        result_.simulated_position[seg.begin + i] = rs[i] + y_[seg.begin + i];
+      }
+    }
+    return r;
+  }
+
+  void simulation_error() {
+    find_segments();
+    if (stribeck_unresolved()) {
+      // The smoother cannot resolve a Stribeck dip shorter than its window, and noisy
+      // accelerations blur it; the equation error then leaves Fs − Fc or vs where the shooting
+      // fit has no gradient for the other. The shooting fit sees the dip, so it starts from the
+      // initial guess for these two instead.
+      theta_[1] = 0.5 * theta_[0];
+      theta_[2] = kStribeckVelocityStart * v_max_;
+    }
+    const std::vector<std::array<double, 2>> initial_states = states_;
+    shooting_passes("");
+    if (stribeck_unresolved()) {
+      // Noisy accelerations also bias the equation error's J low (errors in the regressor), and
+      // from there the shooting fit can slide into the same valley. A second start from the
+      // initial guess (J as given); the fit whose position residuals are smaller is kept.
+      const std::array<double, L::kSize> first = theta_;
+      const std::vector<std::array<double, 2>> first_states = states_;
+      const ResidualStatistics first_residuals = result_.position_residuals;
+      const double first_scale = sim_scale_;
+      init_theta();
+      states_ = initial_states;
+      shooting_passes(", restart from the initial guess");
+      if (!(result_.position_residuals.robust_sigma < first_residuals.robust_sigma)) {
+        theta_ = first;
+        states_ = first_states;
+        result_.position_residuals = first_residuals;
+        sim_scale_ = first_scale;
+      }
+    }
+  }
+
+  /// A Stribeck dip the fit has not placed: Fs − Fc or vs at its bound, or vs out of the speeds
+  /// the sliding segments see (below the sliding margin no segment feels the dip; beyond the
+  /// largest speed it is a constant that merges with Fc).
+  bool stribeck_unresolved() const {
+    if constexpr (requires { law_.stribeck_velocity; }) {
+      const double vs = theta_[2];
+      return theta_[1] <= Law::kParameterLowerBounds[1] || vs <= 1.0001 * Law::kParameterLowerBounds[2] ||
+             vs < o_.sliding_margin * v_max_ || vs > v_max_;
+    } else {
+      return false;
+    }
+  }
+
+  void shooting_passes(const std::string& label) {
+    std::vector<double> w(log_.samples(), 1.0);
+    // Three reweighted passes, the first weighed by the residuals of the starting point
+    // (outliers stand out from the start, and plain least squares on them converges slowly).
+    const int passes = o_.loss == RobustLoss::kNone ? 1 : 3;
+    if (o_.loss != RobustLoss::kNone) {
+      std::vector<long> index;
+      const std::vector<double> r = position_residuals(index);
+      irls_weights(o_.loss, loss_scale(o_, statistics(r).robust_sigma, 1e-12 * (statistics(r).rms + 1e-300)), r,
+                   index, w);
+    }
+    for (int pass = 0; pass < passes; ++pass) {
+      ceres::Problem problem;
+      build_simulation_problem(problem, w);
+      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_));
+      std::vector<long> index;
+      const std::vector<double> r = position_residuals(index);
+      result_.position_residuals = statistics(r);
+      sim_scale_ = loss_scale(o_, result_.position_residuals.robust_sigma, 1e-12 * (result_.position_residuals.rms + 1e-300));
+      if (pass + 1 < passes) irls_weights(o_.loss, sim_scale_, r, index, w);
+    }
+  }
+
+  // ---- Covariance -------------------------------------------------------------------------
+
+  void covariance() {
+    // (JᵀJ)⁻¹ of the unweighted problem at the solution, times Huber's factor.
+    ceres::Problem problem;
+    const std::vector<double> ones(log_.samples(), 1.0);
+    std::vector<double> r;
+    std::vector<long> index;
+    double factor;
+    if (o_.simulation_error) {
+      build_simulation_problem(problem, ones);
+      r = position_residuals(index);
+      long chains = 0;
+      for (const Segment& s : segments_) chains += s.linked ? 0 : 1;
+      factor = variance_factor(r, o_.loss, sim_scale_, free_parameters() + 2 * static_cast<int>(chains));
+    } else {
+      configure_theta(problem);
+      add_equation_blocks(problem, sign_, ones);
+      r = equation_residuals(sign_);
+      factor = variance_factor(r, o_.loss, ee_scale_, free_parameters());
+    }
+    ceres::Covariance::Options co;
+    co.num_threads = o_.threads;
+    ceres::Covariance cov(co);
+    const std::vector<std::pair<const double*, const double*>> blocks = {{theta_.data(), theta_.data()}};
+    if (!cov.Compute(blocks, &problem)) {
+      std::string at;
+      for (int i = 0; i < L::kSize; ++i) {
+        at += std::string(i ? ", " : "") +
+              (i < Law::kParameterCount ? Law::kParameterNames[i] : i == L::kInertia ? "inertia"
+                                                                : i == L::kGravity ? "gravity"
+                                                                                   : "offset") +
+              " = " + describe_value(theta_[i]);
+      }
+      throw std::runtime_error("identification: joint " + std::to_string(joint_) +
+                               ": the parameters are not identifiable from this log (singular covariance at " +
+                               at + "); excite the joint more, or fit fewer terms");
+    }
+    Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c;
+    cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
+    c *= factor;
+
+    const char* extra[] = {"inertia", "gravity", "offset"};
+    const bool fitted_extra[] = {o_.fit_inertia, o_.fit_gravity, o_.fit_offset};
+    std::vector<int> fitted;
+    for (int i = 0; i < L::kSize; ++i) {
+      const bool is_fitted = i < Law::kParameterCount || fitted_extra[i - Law::kParameterCount];
+      const std::string name = i < Law::kParameterCount ? Law::kParameterNames[i] : extra[i - Law::kParameterCount];
+      result_.parameters.push_back({name, theta_[i], is_fitted ? std::sqrt(std::max(0.0, c(i, i))) : 0.0, is_fitted});
+      se_[i] = result_.parameters.back().standard_error;
+      if (is_fitted) {
+        fitted.push_back(i);
+        result_.correlation_names.push_back(name);
+      }
+    }
+    if constexpr (requires { law_.static_friction; }) {
+      // Fs = Fc + (Fs − Fc): var = c00 + c11 + 2 c01.
+      result_.parameters.push_back(
+          {"static_friction", theta_[0] + theta_[1], std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false});
+    }
+    const int nf = static_cast<int>(fitted.size());
+    result_.correlation.resize(nf, nf);
+    for (int a = 0; a < nf; ++a) {
+      for (int b = 0; b < nf; ++b) {
+        const double d = std::sqrt(c(fitted[a], fitted[a]) * c(fitted[b], fitted[b]));
+        result_.correlation(a, b) = d > 0.0 ? c(fitted[a], fitted[b]) / d : (a == b ? 1.0 : 0.0);
+      }
+    }
+  }
+
+  // ---- f+ and gains -----------------------------------------------------------------------
+
+  /// The terms of f+ with every uncertain parameter moved k standard errors towards a larger
+  /// bound: friction up, J down.
+  FPlusBound f_plus_at(double k, double range, double a_max) const {
+    std::array<double, L::kSize> up = theta_;
+    for (int i = 0; i < Law::kParameterCount; ++i) up[i] += k * se_[i];
+    const Law friction = law_.with_parameters(up.data());
+    const double j_low = theta_[L::kInertia] - k * se_[L::kInertia];
+    require(j_low > 0.0, "identification: joint " + std::to_string(joint_) + ": the inertia " +
+                             describe_value(theta_[L::kInertia]) + " is not determined within " + describe_value(k) +
+                             " standard errors (" + describe_value(se_[L::kInertia]) + "); f+ would be unbounded");
+    FPlusBound f;
+    f.velocity_range = range;
+    // Condition (5): ||f(t,x1,x2,u) − f(t,x1,x̂2,u) + ξ|| <= f+. ξ = −P_unknown(q̇)/J; the
+    // observer's f holds σ2 q̇ / J when nominal_viscous, so f(x2) − f(x̂2) = −σ2 e2 / J with
+    // |e2| <= range for an observer started at rest (as in the paper's example).
+    f.unknown_friction = (o_.nominal_viscous ? friction.bound(0.0) : friction.bound(range)) / j_low;
+    f.velocity_mismatch = o_.nominal_viscous ? friction.viscous * range / j_low : 0.0;
+    // The observer's G, c and J are off by up to k σ: |ΔG| + |Δc| over J, and |ΔJ| |q̈| / J.
+    f.nominal_uncertainty = k * (se_[L::kGravity] + se_[L::kOffset] + se_[L::kInertia] * a_max) / j_low;
+    f.total = f.unknown_friction + f.velocity_mismatch + f.nominal_uncertainty;
+    return f;
+  }
+
+  /// The largest |q̈| along the log by the identified model, |u − P(v) − G sin y − c| / J with
+  /// the input held on either side of t_k: the smoothed v enters only P, so the sensor noise
+  /// barely moves it, unlike the smoother's own q̈ (noise amplified by 1/h²). At v = 0 the dry
+  /// force is 0 (the exact sign), so a stuck joint counts |u| / J, more than its q̈ = 0.
+  double model_acceleration_bound() const {
+    using std::sin;
+    const long m = o_.smoother_half_width, n = log_.samples();
+    const Law friction = law_.with_parameters(theta_.data());
+    double bound = 0.0;
+    for (long k = std::max(m, 1L); k < n - m; ++k) {
+      const double rest = friction.force(v_[k]) + theta_[L::kGravity] * sin(y_[k]) + theta_[L::kOffset];
+      for (double u : {u_[k - 1], u_[k]}) bound = std::max(bound, std::abs(u - rest) / theta_[L::kInertia]);
+    }
+    return bound;
+  }
+
+  void f_plus_and_gains() {
+    const long m = o_.smoother_half_width, n = log_.samples();
+    double a_max = 0.0;
+    for (long k = m; k < n - m; ++k) a_max = std::max(a_max, std::abs(a_[k]));
+    const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
+    result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
+    result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
+    result_.f_plus.acceleration_bound = model_acceleration_bound();
+    const double fp = result_.f_plus.total;
+    const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
+    result_.gains.push_back({"condition5", c5, check_condition5(c5.alpha, c5.lambda, fp, o_.q)});
+    // Levant's rule with L = f+: the bound on the unknown part of q̈ plays the part of the
+    // Lipschitz constant of the differentiated signal's derivative.
+    const SuperTwistingGains lv = levant_gains(fp);
+    result_.gains.push_back({"levant", lv, check_condition5(lv.alpha, lv.lambda, fp, o_.q)});
+
+    const Law estimate = law_.with_parameters(theta_.data());
+    result_.model = FrictionJoint<Law>{.inertia = theta_[L::kInertia],
+                                       .gravity = theta_[L::kGravity],
+                                       .offset = theta_[L::kOffset],
+                                       .joint_friction = estimate}
+                        .describe();
+    result_.smoothed_velocity = v_;
+  }
+
+  const MotionLog& log_;
+  int joint_;
+  IdentificationOptions o_;
+  Law law_;
+  const std::vector<double>& y_;
+  const std::vector<double>& u_;
+  std::vector<double> v_, a_;
+  double v_max_ = 0.0;
+  SignFunction sign_{};
+  double ee_scale_ = 0.0, sim_scale_ = 0.0;
+  std::array<double, L::kSize> theta_{};
+  std::array<double, L::kSize> se_{};
+  std::vector<Segment> segments_;
+  std::vector<std::array<double, 2>> states_;
+  JointIdentification result_;
+};
+
+nlohmann::json to_json(const ResidualStatistics& s) {
+  return {{"count", s.count}, {"rms", s.rms}, {"max_abs", s.max_abs}, {"robust_sigma", s.robust_sigma},
+          {"beyond_3_robust_sigma", s.beyond_3_sigma}};
+}
+
+}  // namespace
+
+const char* to_string(FrictionModel model) {
+  return model == FrictionModel::kCoulombViscous ? "coulomb_viscous" : "stribeck";
+}
+
+const char* to_string(RobustLoss loss) {
+  return loss == RobustLoss::kNone ? "none" : loss == RobustLoss::kHuber ? "huber" : "cauchy";
+}
+
+void IdentificationOptions::validate() const {
+  require_positive(stribeck_shape, "identify.stribeck_shape");
+  require_positive(inertia, "identify.inertia");
+  require(smoother_half_width >= 2, "identify.smoother_half_width must be >= 2, got " +
+                                        std::to_string(smoother_half_width));
+  require(annealing_steps >= 1, "identify.annealing_steps must be >= 1, got " + std::to_string(annealing_steps));
+  require(segment_length >= 2, "identify.segment_length must be >= 2, got " + std::to_string(segment_length));
+  require(substeps >= 1, "identify.substeps must be >= 1, got " + std::to_string(substeps));
+  require(std::isfinite(sliding_margin) && sliding_margin >= 0.0 && sliding_margin < 1.0,
+          "identify.sliding_margin must lie in [0, 1), got " + describe_value(sliding_margin));
+  require_non_negative(loss_scale, "identify.loss_scale");
+  require(max_iterations >= 1, "identify.max_iterations must be >= 1, got " + std::to_string(max_iterations));
+  require(threads >= 1, "identify.threads must be >= 1, got " + std::to_string(threads));
+  require_non_negative(k_sigma, "identify.k_sigma");
+  require_non_negative(velocity_range, "identify.velocity_range");
+  require(std::isfinite(q) && q > 0.0 && q < 1.0, "identify.q must lie strictly between 0 and 1, got " +
+                                                      describe_value(q));
+  require(std::isfinite(lambda_safety) && lambda_safety > 1.0,
+          "identify.lambda_safety must be > 1, got " + describe_value(lambda_safety));
+}
+
+nlohmann::json IdentificationOptions::describe() const {
+  return {{"model", to_string(model)},
+          {"stribeck_shape", stribeck_shape},
+          {"fit_inertia", fit_inertia},
+          {"inertia", inertia},
+          {"fit_gravity", fit_gravity},
+          {"fit_offset", fit_offset},
+          {"smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", smoother_half_width}}},
+          {"sign_annealing", {{"kind", "tanh"}, {"steps", annealing_steps},
+                              {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
+          {"simulation_error", simulation_error},
+          {"segment_length", segment_length},
+          {"substeps", substeps},
+          {"sliding_margin", sliding_margin},
+          {"loss", to_string(loss)},
+          {"loss_scale", loss_scale},
+          {"k_sigma", k_sigma},
+          {"velocity_range", velocity_range},
+          {"nominal_viscous", nominal_viscous},
+          {"q", q},
+          {"lambda_safety", lambda_safety}};
+}
+
+const ParameterEstimate& JointIdentification::parameter(const std::string& name) const {
+  for (const ParameterEstimate& p : parameters) {
+    if (p.name == name) return p;
+  }
+  throw std::invalid_argument("identification: no parameter named '" + name + "'");
+}
+
+Identification identify(const MotionLog& log, const IdentificationOptions& options) {
+  options.validate();
+  require(log.joints() >= 1 && log.samples() >= 3, "identification: the log is empty");
+  const auto start = std::chrono::steady_clock::now();
+  Identification result;
+  result.options = options;
+  for (int j = 0; j < log.joints(); ++j) {
+    if (options.model == FrictionModel::kCoulombViscous) {
+      result.joints.push_back(JointFit<CoulombViscousFriction>(log, j, options).run());
+    } else {
+      result.joints.push_back(JointFit<StribeckFriction>(log, j, options).run());
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json to_json(const Identification& id) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const JointIdentification& j : id.joints) {
+    nlohmann::json params = nlohmann::json::object();
+    for (const ParameterEstimate& p : j.parameters) {
+      params[p.name] = {{"value", p.value}, {"standard_error", p.standard_error}, {"fitted", p.fitted}};
+    }
+    nlohmann::json corr = nlohmann::json::array();
+    for (int a = 0; a < j.correlation.rows(); ++a) {
+      std::vector<double> row(j.correlation.cols());
+      for (int b = 0; b < j.correlation.cols(); ++b) row[b] = j.correlation(a, b);
+      corr.push_back(row);
+    }
+    nlohmann::json stages = nlohmann::json::array();
+    for (const FitStage& s : j.stages) {
+      stages.push_back({{"name", s.name}, {"report", s.report}, {"termination", s.termination},
+                        {"iterations", s.iterations}, {"initial_cost", s.initial_cost},
+                        {"final_cost", s.final_cost}, {"seconds", s.seconds}, {"usable", s.usable}});
+    }
+    nlohmann::json gains = nlohmann::json::array();
+    for (const GainRecommendation& g : j.gains) {
+      gains.push_back({{"rule", g.rule}, {"alpha", g.gains.alpha}, {"lambda", g.gains.lambda},
+                       {"condition5", to_json(g.check)}});
+    }
+    joints.push_back({{"joint", j.joint},
+                      {"model", j.model},
+                      {"parameters", params},
+                      {"correlation", {{"names", j.correlation_names}, {"matrix", corr}}},
+                      {"residuals", {{"equation_error_N_m", to_json(j.equation_residuals)},
+                                     {"position_rad", to_json(j.position_residuals)}}},
+                      {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
+                      {"f_plus", {{"value", j.f_plus.total},
+                                  {"k_sigma", id.options.k_sigma},
+                                  {"velocity_range", j.f_plus.velocity_range},
+                                  {"unknown_friction", j.f_plus.unknown_friction},
+                                  {"velocity_mismatch", j.f_plus.velocity_mismatch},
+                                  {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
+                                  {"at_estimate", j.f_plus.at_estimate},
+                                  {"acceleration_bound", j.f_plus.acceleration_bound}}},
+                      {"gains", gains},
+                      {"solver_stages", stages}});
+  }
+  return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"joints", joints}};
+}
+
+std::string fit_csv(const MotionLog& log, const JointIdentification& joint) {
+  std::ostringstream out;
+  out.precision(12);
+  out << "t,y,q_simulated,residual,v_smoothed\n";
+  // An empty cell where there is no value (outside the sliding segments): never a NaN in a file.
+  const auto cell = [](double x) {
+    if (!std::isfinite(x)) return std::string();
+    std::ostringstream s;
+    s << std::setprecision(12) << x;
+    return s.str();
+  };
+  for (long k = 0; k < log.samples(); ++k) {
+    const double sim = joint.simulated_position.empty() ? kNaN : joint.simulated_position[k];
+    const double y = log.q[joint.joint][k];
+    out << log.t[k] << "," << y << "," << cell(sim) << "," << cell(sim - y) << ","
+        << cell(joint.smoothed_velocity.empty() ? kNaN : joint.smoothed_velocity[k]) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace stobench

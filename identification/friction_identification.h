@@ -1,0 +1,152 @@
+#pragma once
+// Friction identification with Ceres: from a logged run to the parameters of the model
+//   J q̈ + P(q̇) + G sin q + c = u        (plants/friction_joint.h)
+// per joint, with standard errors, correlations, the bound f+ of the paper's condition (5) and
+// super-twisting gains. P is one of the simulator's own friction laws, evaluated on ceres::Jet:
+// coulomb_viscous (Fc, b) or stribeck (Fc, Fs − Fc, vs, σ2), which is also LuGre's static map.
+// The joints of an n-joint log are fitted one by one (decoupled joints: M diagonal, C = 0).
+//
+// Two fits, run in order (docs/identification.md):
+//  1. Equation error (fast, and the starting point of 2): the model's residual
+//       r_k = J a_k + P_w(v_k) + G sin y_k + c − (u_{k−1} + u_k)/2
+//     with v_k, a_k from a quadratic Savitzky–Golay smoother over 2m+1 samples (Savitzky and
+//     Golay 1964; the average input is the held input on either side of t_k), and the sign in P
+//     smoothed as tanh(v / w), w annealed from 3 % of max |v| down by factors of sqrt(10).
+//  2. Simulation error, multiple shooting (Bock and Plitt 1984): the log is cut into segments,
+//     each with its own initial state (q, q̇) as unknowns; the model is integrated over each
+//     segment with RK4 under the held input inside the cost (autodiff through the integrator),
+//     the residuals are y_k − q(t_k), and the end of each segment must meet the next segment's
+//     initial state (continuity residuals). The dry force is discontinuous at q̇ = 0 and sticking
+//     is not differentiable, so only sliding segments (|v| above a margin, one direction) are
+//     used, with the exact dry force of that direction: on them the model is the simulator's.
+// Bounds keep every friction parameter >= 0 and Fs >= Fc. A robust loss (Huber or Cauchy) guards
+// against outliers; the covariance (ceres::Covariance at the solution, with Huber's sandwich
+// factor E[ψ²]/E[ψ']² for a robust loss, Huber 1981 §7.6) gives standard errors and
+// correlations.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "estimators/gain_design.h"
+#include "identification/log_csv.h"
+
+namespace stobench {
+
+enum class FrictionModel { kCoulombViscous, kStribeck };
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+struct IdentificationOptions {
+  FrictionModel model = FrictionModel::kCoulombViscous;
+  double stribeck_shape = 2.0;  ///< δ of the Stribeck law, not fitted
+  bool fit_inertia = true;      ///< otherwise J is known and equals `inertia`
+  double inertia = 1.0;         ///< the known J, or the starting value when fitted
+  bool fit_gravity = false;     ///< fit G of G sin q (otherwise G = 0)
+  bool fit_offset = false;      ///< fit c (otherwise c = 0)
+
+  int smoother_half_width = 10;  ///< m: the smoother's window has 2m + 1 samples
+  int annealing_steps = 4;       ///< tanh widths max|v| × 10^{-1.5}, ..., in steps of 10^{-1/2}
+  bool simulation_error = true;  ///< run fit 2 (otherwise the equation error is the result)
+  int segment_length = 100;      ///< samples per shooting segment
+  int substeps = 1;              ///< RK4 steps per sample interval inside the cost
+  double sliding_margin = 0.02;  ///< a segment is sliding if |v| > this × max |v| throughout
+  RobustLoss loss = RobustLoss::kHuber;
+  double loss_scale = 0.0;       ///< 0: 1.345 (Huber) or 2.385 (Cauchy) robust standard deviations
+  int max_iterations = 100;
+  int threads = 1;
+
+  double k_sigma = 3.0;          ///< f+ is evaluated k standard errors towards the larger bound
+  double velocity_range = 0.0;   ///< |q̇| <= this for f+; 0: the largest |v| in the log
+  bool nominal_viscous = true;   ///< the observer's model holds J, G, c and σ2 q̇ (else no friction)
+  double q = 0.5;                ///< the q of condition (5)
+  double lambda_safety = 1.1;    ///< λ = this × the λ bound of (5)
+
+  void validate() const;
+  nlohmann::json describe() const;
+};
+
+/// One unknown (or a value derived from them), in SI units.
+struct ParameterEstimate {
+  std::string name;
+  double value = 0.0;
+  double standard_error = 0.0;
+  bool fitted = true;  ///< false: held at its given value (standard error 0)
+};
+
+/// One Ceres solve, with its summary kept.
+struct FitStage {
+  std::string name;
+  std::string report;  ///< ceres::Solver::Summary::BriefReport()
+  std::string termination;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  double seconds = 0.0;
+  bool usable = false;  ///< Ceres's IsSolutionUsable()
+};
+
+struct ResidualStatistics {
+  long count = 0;
+  double rms = 0.0;
+  double max_abs = 0.0;
+  double robust_sigma = 0.0;  ///< 1.4826 × the median absolute residual
+  long beyond_3_sigma = 0;    ///< residuals beyond 3 robust sigmas (outliers)
+};
+
+/// f+ of condition (5), term by term (each an acceleration bound).
+struct FPlusBound {
+  double velocity_range = 0.0;        ///< |q̇| <= this
+  double unknown_friction = 0.0;      ///< max |ξ| = max |P_unknown(q̇)| / J, at the k-σ parameters
+  double velocity_mismatch = 0.0;     ///< |f(x2) − f(x̂2)| <= σ2 |e2| / J with |e2| <= range
+  double nominal_uncertainty = 0.0;   ///< k σ of G, c and J in the observer's model
+  double total = 0.0;
+  double at_estimate = 0.0;           ///< the same bound at the estimate itself (no margin)
+  /// max |q̈| along the log by the identified model: the Lipschitz bound L a model-free
+  /// differentiator (Levant 1998) needs, since for it all of q̈ is unknown.
+  double acceleration_bound = 0.0;
+};
+
+struct GainRecommendation {
+  std::string rule;
+  SuperTwistingGains gains;
+  GainCheck check;  ///< condition (5) for these gains and f+, with its margin
+};
+
+struct JointIdentification {
+  int joint = 0;
+  std::vector<ParameterEstimate> parameters;   ///< fitted coordinates, then derived values
+  std::vector<std::string> correlation_names;  ///< the fitted parameters, in matrix order
+  Eigen::MatrixXd correlation;
+  ResidualStatistics equation_residuals;       ///< [N m] at the equation-error estimate
+  ResidualStatistics position_residuals;       ///< [rad] of the simulation-error fit
+  std::vector<FitStage> stages;
+  long sliding_segments = 0;
+  long segments = 0;
+  FPlusBound f_plus;
+  std::vector<GainRecommendation> gains;       ///< condition (5), then Levant's rule
+  nlohmann::json model;                        ///< the fitted FrictionJoint's describe()
+  std::vector<double> simulated_position;      ///< per sample; NaN outside sliding segments
+  std::vector<double> smoothed_velocity;       ///< the smoother's (or the log's) velocity
+
+  /// The estimate of a parameter by name (throws std::invalid_argument if there is none).
+  const ParameterEstimate& parameter(const std::string& name) const;
+};
+
+struct Identification {
+  IdentificationOptions options;
+  std::vector<JointIdentification> joints;
+  double seconds = 0.0;
+};
+
+Identification identify(const MotionLog& log, const IdentificationOptions& options);
+
+nlohmann::json to_json(const Identification& identification);
+
+/// t, y, simulated q, residual and smoothed velocity per sample of joint j, for the fit plot.
+std::string fit_csv(const MotionLog& log, const JointIdentification& joint);
+
+const char* to_string(FrictionModel model);
+const char* to_string(RobustLoss loss);
+
+}  // namespace stobench

@@ -1,0 +1,72 @@
+// The identify and simulate-log commands through the command line, as a user runs them.
+
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/cli/commands.h"
+
+namespace stobench {
+namespace {
+
+namespace fs = std::filesystem;
+
+void run_command(std::vector<std::string> args) {
+  CLI::App app;
+  add_identify_commands(app);
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
+  app.parse(args);
+}
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("stobench_identify_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(IdentifyCommand, EveryBadLogFailsWithItsLineAndWritesNoFile) {
+  const fs::path dir = scratch_dir("bad");
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(STOBENCH_TEST_DATA_DIR) / "bad_logs")) {
+    const fs::path out = dir / (entry.path().stem().string() + ".json");
+    try {
+      run_command({"identify", entry.path().string(), "--out", out.string()});
+      ADD_FAILURE() << entry.path() << " was identified without an error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("line "), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(fs::is_empty(dir)) << entry.path() << " left a file behind";
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);  // the whole corpus of tests/data/bad_logs was found
+}
+
+TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
+  const fs::path dir = scratch_dir("good");
+  const std::string log = (dir / "log.csv").string(), out = (dir / "id.json").string();
+  run_command({"simulate-log", "pendulum", "--duration", "4", "--noise", "1e-4", "--seed", "5", "--out", log});
+  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out});
+  std::ifstream in(out);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["schema"], "stobench/identification/v1");
+  EXPECT_TRUE(doc["provenance"].contains("git_commit"));
+  const nlohmann::json& joint = doc["results"]["joints"][0];
+  // The paper's pendulum has Fc = 0.25 N m; σ = 1e-4 rad gives standard errors ~1e-4 N m, so
+  // 1 % is many standard errors wide.
+  EXPECT_NEAR(joint["parameters"]["coulomb"]["value"].get<double>(), 0.25, 0.0025);
+  EXPECT_GT(joint["parameters"]["coulomb"]["standard_error"].get<double>(), 0.0);
+  EXPECT_TRUE(joint["gains"][0]["condition5"]["satisfied"].get<bool>());
+  EXPECT_FALSE(joint["solver_stages"].empty());
+  EXPECT_TRUE(fs::exists(dir / "id_fit.csv"));
+}
+
+}  // namespace
+}  // namespace stobench

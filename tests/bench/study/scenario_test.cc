@@ -1,0 +1,140 @@
+#include "bench/study/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "bench/io/json_reader.h"
+#include "tests/support/run_command.h"
+
+namespace stobench {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kBadScenarios = fs::path(STOBENCH_SOURCE_DIR) / "tests/data/bad_scenarios";
+
+nlohmann::json minimal_scenario() {
+  return nlohmann::json::parse(R"({
+    "schema": "stobench/scenario/v1", "name": "minimal",
+    "plant": {"type": "pendulum"},
+    "initial_state": {"q": [0.5], "qdot": [0.0]},
+    "controller": {"type": "twisting"},
+    "sampling": {"delta": 1e-4, "duration": 0.1},
+    "estimators": [{"name": "super_twisting", "params": {"alpha": 20, "lambda": 17}}]
+  })");
+}
+
+struct BadCase {
+  const char* file;
+  const char* path;     ///< the JSON path the message must name
+  const char* message;  ///< and a fragment of what it must say
+};
+
+class BadScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, IsRejectedWithItsJsonPath) {
+  const BadCase& c = GetParam();
+  const std::string file = (kBadScenarios / c.file).string();
+  try {
+    load_scenario(file);
+    FAIL() << c.file << " was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(c.path), std::string::npos) << what;
+    EXPECT_NE(what.find(c.message), std::string::npos) << what;
+    EXPECT_NE(what.find(c.file), std::string::npos) << what;  // the file is named too
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, BadScenario,
+    ::testing::Values(
+        BadCase{"wrong_type_delta.json", "$.sampling.delta", "expected a number, got a string \"fast\""},
+        BadCase{"negative_delta.json", "$.sampling.delta", "expected a number > 0"},
+        BadCase{"unknown_key_typo.json", "$.sampling.durration", "did you mean \"duration\"?"},
+        BadCase{"missing_sampling.json", "$.sampling", "missing; this field is required"},
+        BadCase{"unknown_estimator.json", "$.estimators[0].name", "did you mean \"super_twisting\"?"},
+        BadCase{"empty_sweep.json", "$.sweep[\"sampling.delta\"]", "empty sweep"},
+        BadCase{"sweep_unknown_path.json", "$.sweep[\"sampling.delat\"]", "did you mean \"sampling.delta\"?"},
+        BadCase{"negative_gain.json", "$.estimators[0]", "super_twisting.alpha[0] must be a finite number > 0"},
+        BadCase{"wrong_dimension.json", "$.initial_state", "expected q and qdot of 1 coordinates"},
+        BadCase{"bad_schema.json", "$.schema", "stobench/scenario/v1"},
+        BadCase{"unknown_plant.json", "$.plant.type", "did you mean \"pendulum\"?"},
+        BadCase{"no_estimators.json", "$.estimators", "non-empty array"},
+        BadCase{"duplicate_labels.json", "$.estimators[1].label", "duplicate label"},
+        BadCase{"bad_sweep_value_in_grid.json", "(grid point 1): $.sampling.delta", "expected a number > 0"},
+        BadCase{"unknown_friction_law.json", "$.plant.friction.law", "did you mean \"stribeck\"?"},
+        BadCase{"bad_friction_value.json", "$.plant.friction", "friction.static_friction must be finite and >= friction.coulomb"},
+        BadCase{"arm_mixed_laws.json", "$.plant.friction[1].law", "every joint must have the same law"},
+        BadCase{"unknown_controller.json", "$.controller.type", "did you mean \"twisting\"?"},
+        BadCase{"bad_chirp.json", "$.controller.sweep_time", "expected a number > 0"},
+        BadCase{"unknown_noise_kind.json", "$.measurement.noise.kind", "did you mean \"gaussian\"?"},
+        BadCase{"negative_noise_std.json", "$.measurement.noise.std", "expected a number > 0"},
+        BadCase{"bad_jitter.json", "$.measurement", "sensor.jitter_fraction must be in [0, 0.5)"},
+        BadCase{"quantization_both.json", "$.measurement.quantization", "exactly one of"},
+        BadCase{"bad_disturbance.json", "$.disturbance.amplitud", "did you mean \"amplitude\"?"},
+        BadCase{"bad_mismatch.json", "$.estimators[0].model.mismatch", "parameter_fraction must be a finite number > -1"},
+        BadCase{"not_json.json", "not_json.json", "not valid JSON"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string name = info.param.file;
+      return name.substr(0, name.find('.'));
+    });
+
+TEST(BadScenarioCommandLine, ExitsNonZeroNamingThePathAndWritesNothing) {
+  const fs::path out = fs::temp_directory_path() / "stobench_bad_scenario_cli";
+  fs::remove_all(out);
+  for (const auto& entry : fs::directory_iterator(kBadScenarios)) {
+    const testing::CommandResult r = testing::run_command(std::string(STOBENCH_BINARY) + " run " +
+                                                          testing::shell_quote(entry.path().string()) + " --out " +
+                                                          testing::shell_quote(out.string()) + " --quiet");
+    EXPECT_EQ(r.exit_code, 2) << entry.path() << "\n" << r.output;
+    EXPECT_NE(r.output.find("stobench: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "a rejected scenario wrote results";
+}
+
+TEST(Scenario, SweepIsTheCartesianProductWithTheLastAxisFastest) {
+  nlohmann::json j = minimal_scenario();
+  j["sweep"] = {{"estimators[0].params.alpha", {20, 30}},
+                {"sampling.delta", {{"from", 1e-4}, {"to", 1e-2}, {"count", 3}, {"spacing", "log"}}}};
+  const Scenario s = parse_scenario(j, "inline");
+  ASSERT_EQ(s.grid.size(), 6u);
+  EXPECT_EQ(s.grid[0].scenario["estimators"][0]["params"]["alpha"], 20);
+  EXPECT_EQ(s.grid[0].scenario["sampling"]["delta"], 1e-4);
+  EXPECT_EQ(s.grid[1].scenario["sampling"]["delta"].get<double>(), 1e-4 * std::pow(100.0, 0.5));
+  EXPECT_EQ(s.grid[2].scenario["sampling"]["delta"], 1e-2);  // end points exact
+  EXPECT_EQ(s.grid[3].scenario["estimators"][0]["params"]["alpha"], 30);
+  EXPECT_FALSE(s.grid[0].scenario.contains("sweep"));
+  ASSERT_EQ(s.grid[4].overrides.size(), 2u);
+  EXPECT_EQ(s.grid[4].overrides[0].first, "estimators[0].params.alpha");
+}
+
+TEST(Scenario, SweepPathsBecomeJsonPointers) {
+  EXPECT_EQ(sweep_path_pointer("sampling.delta", "w").to_string(), "/sampling/delta");
+  EXPECT_EQ(sweep_path_pointer("estimators[1].params.alpha", "w").to_string(), "/estimators/1/params/alpha");
+  EXPECT_EQ(sweep_path_pointer("initial_state.q[0]", "w").to_string(), "/initial_state/q/0");
+  for (const char* bad : {"", ".a", "a.", "a..b", "a[x]", "a[]", "a[1", "a/b"}) {
+    EXPECT_THROW(sweep_path_pointer(bad, "w"), JsonInputError) << bad;
+  }
+}
+
+TEST(Scenario, ReplicateSeedsAreSplitMix64) {
+  // SplitMix64 seeded with 0 first returns 0xE220A8397B1DCDAF (Steele, Lea, Flood 2014).
+  EXPECT_EQ(replicate_seed(0, 0), 0xE220A8397B1DCDAFull);
+  EXPECT_NE(replicate_seed(1, 0), replicate_seed(1, 1));
+}
+
+TEST(Scenario, EveryExampleInTheRepositoryValidates) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(STOBENCH_SOURCE_DIR) / "bench/scenarios")) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(load_scenario(entry.path().string())) << entry.path();
+    ++count;
+  }
+  EXPECT_GT(count, 0);
+}
+
+}  // namespace
+}  // namespace stobench

@@ -1,0 +1,302 @@
+#include "bench/study/study_runner.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "bench/study/cell_runner.h"
+#include "bench/study/case_spec.h"
+#include "bench/study/result_table.h"
+#include "tests/support/run_command.h"
+
+namespace stobench {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A small study: 2 grid points × 4 seeds, two estimators.
+nlohmann::json small_study(const std::string& name, int seeds = 4) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "schema": "stobench/scenario/v1",
+    "plant": {"type": "pendulum"},
+    "initial_state": {"q": [0.7853981633974483], "qdot": [0.0]},
+    "controller": {"type": "twisting"},
+    "sampling": {"delta": 2e-4, "duration": 0.6},
+    "estimators": [{"name": "super_twisting", "label": "a", "params": {"alpha": 20, "lambda": 17}},
+                   {"name": "super_twisting", "label": "b", "params": {"rule": "default", "f_plus": 10, "acceleration_bound": 80}}],
+    "sweep": {"sampling.delta": [2e-4, 4e-4]}
+  })");
+  j["name"] = name;
+  j["seeds"] = {{"base", 42}, {"count", seeds}};
+  return j;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("stobench_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string rows_of(const std::string& table_path) { return load_table(table_path).at("rows").dump(); }
+
+StudyOutcome run(const Scenario& s, const fs::path& out, int threads, Shard shard = {}) {
+  StudyOptions o;
+  o.out_dir = out.string();
+  o.threads = threads;
+  o.shard = shard;
+  return run_study(s, o);
+}
+
+TEST(StudyRunner, RowsAreByteIdenticalOnOneAndTwoThreads) {
+  const Scenario s = parse_scenario(small_study("threads"), "inline");
+  const fs::path one = fresh_dir("one"), two = fresh_dir("two");
+  const StudyOutcome a = run(s, one, 1), b = run(s, two, 2);
+  ASSERT_FALSE(a.table_path.empty());
+  EXPECT_EQ(a.cells_run, 8);
+  EXPECT_EQ(rows_of(a.table_path), rows_of(b.table_path));
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
+
+/// small_study with Gaussian noise, quantization, jitter, a delay and a disturbance: every
+/// random draw comes from the cell's seed.
+nlohmann::json noisy_study(const std::string& name) {
+  nlohmann::json j = small_study(name);
+  j["measurement"] = {{"noise", {{"kind", "gaussian"}, {"std", 1e-4}}},
+                      {"quantization", {{"counts_per_revolution", 1 << 16}}},
+                      {"delay_samples", 1},
+                      {"jitter", 0.1}};
+  j["disturbance"] = {{"bias", 0.1}, {"amplitude", 0.2}, {"frequency", 3.0}};
+  return j;
+}
+
+TEST(StudyRunner, NoisyRowsAreByteIdenticalOnOneAndTwoThreads) {
+  const Scenario s = parse_scenario(noisy_study("noisy_threads"), "inline");
+  const fs::path one = fresh_dir("noisy_one"), two = fresh_dir("noisy_two");
+  const StudyOutcome a = run(s, one, 1), b = run(s, two, 2);
+  ASSERT_FALSE(a.table_path.empty());
+  EXPECT_EQ(rows_of(a.table_path), rows_of(b.table_path));
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
+
+/// A cell's metrics, without the measured cost per step (a timing, different on every run).
+std::string metrics_of(const CellResult& cell) {
+  nlohmann::json estimators = to_json(cell).at("estimators");
+  for (nlohmann::json& e : estimators) e.erase("ns_per_step");
+  return estimators.dump();
+}
+
+TEST(RunCell, NoisyReplicatesDifferAndTheSameSeedRepeatsExactly) {
+  const Scenario s = parse_scenario(noisy_study("noisy_cells"), "inline");
+  const CaseSpec c = parse_case(s.grid[0].scenario, "inline");
+  const std::string first = metrics_of(run_cell(c, 0, 0, 7));
+  EXPECT_EQ(first, metrics_of(run_cell(c, 0, 0, 7)));
+  EXPECT_NE(first, metrics_of(run_cell(c, 0, 1, 8)));
+  // Noise-free, the seed changes nothing.
+  const CaseSpec quiet = parse_case(parse_scenario(small_study("quiet"), "inline").grid[0].scenario, "inline");
+  EXPECT_EQ(metrics_of(run_cell(quiet, 0, 0, 7)), metrics_of(run_cell(quiet, 0, 0, 8)));
+}
+
+// Without jitter the seed drives only the sensor, so the replicates of a grid point share its
+// truth (TruthCache) and a worker reuses its buffers (CellWorkspace): the cells must be exactly
+// those computed from scratch, for noise, quantization, a delay and a disturbance, whatever the
+// order the cells come in (grid points interleaved, a seed repeated, a buffer reused by another
+// grid point's longer or shorter run).
+TEST(RunCell, SharedTruthAndReusedBuffersGiveTheCellsComputedFromScratch) {
+  nlohmann::json j = noisy_study("shared_truth");
+  j["measurement"].erase("jitter");
+  j["estimators"].push_back({{"name", "kalman"}, {"params", {{"noise_density", 1e3}, {"measurement_variance", 1e-8}}}});
+  const Scenario s = parse_scenario(j, "inline");
+  const std::vector<CaseSpec> cases = {parse_case(s.grid[0].scenario, "inline"), parse_case(s.grid[1].scenario, "inline")};
+  TruthCache cache(1);  // smaller than the grid: an evicted grid point is simulated again
+  CellWorkspace workspace;
+  const std::vector<std::pair<int, std::uint64_t>> order = {{0, 7}, {0, 8}, {1, 7}, {0, 9}, {1, 8}, {0, 7}};
+  for (const auto& [g, seed] : order) {
+    EXPECT_EQ(metrics_of(run_cell(cases[g], g, 0, seed, &cache, &workspace)), metrics_of(run_cell(cases[g], g, 0, seed)))
+        << "grid point " << g << ", seed " << seed;
+  }
+  // The noise is still the seed's: two seeds of one grid point differ.
+  EXPECT_NE(metrics_of(run_cell(cases[0], 0, 0, 7, &cache, &workspace)),
+            metrics_of(run_cell(cases[0], 0, 0, 8, &cache, &workspace)));
+}
+
+TEST(RunCell, EveryPlantLawAndControllerRuns) {
+  struct Variant {
+    nlohmann::json plant, controller;
+    int n;
+  };
+  const nlohmann::json stribeck = {{"law", "stribeck"}}, lugre = {{"law", "lugre"}};
+  const std::vector<Variant> variants = {
+      {{{"type", "pendulum"}, {"friction", {{"static_friction", 0.3}}}}, {{"type", "twisting"}}, 1},
+      {{{"type", "mass_spring"}, {"stiffness", 10}, {"friction", stribeck}}, {{"type", "step"}}, 1},
+      {{{"type", "mass_spring"}, {"friction", lugre}}, {{"type", "chirp"}, {"end_frequency", 2}}, 1},
+      {{{"type", "stick_slip_rig"}}, {{"type", "none"}}, 1},
+      {{{"type", "stick_slip_rig"}, {"friction", lugre}},
+       {{"type", "multisine"}, {"amplitudes", {0.1, 0.2}}, {"frequencies", {1, 3}}}, 1},
+      {{{"type", "two_link_arm"}}, {{"type", "tracking"}}, 2},
+      {{{"type", "two_link_arm"}, {"friction", {stribeck, stribeck}}}, {{"type", "tracking"}, {"law", "pd"}}, 2},
+      {{{"type", "two_link_arm"}, {"friction", lugre}}, {{"type", "tracking"}}, 2},
+  };
+  for (const Variant& v : variants) {
+    nlohmann::json j = small_study("plants");
+    j["plant"] = v.plant;
+    j["controller"] = v.controller;
+    j["initial_state"] = {{"q", std::vector<double>(v.n, 0.1)}, {"qdot", std::vector<double>(v.n, 0.0)}};
+    j["sampling"] = {{"delta", 1e-4}, {"duration", 0.05}};
+    j["estimators"][0]["model"] = {{"mismatch", {{"parameter_fraction", 0.1}, {"friction", {{"coulomb", 0.2}}}}}};
+    j.erase("sweep");
+    const CaseSpec c = parse_case(parse_scenario(j, "inline").grid[0].scenario, "inline");
+    const CellResult cell = run_cell(c, 0, 0, 1);
+    ASSERT_EQ(cell.estimators.size(), 2u) << v.plant.dump();
+    for (const EstimatorOutcome& e : cell.estimators) {
+      // The 500 samples all reach the metrics, and the errors are finite (no NaN, no blow-up).
+      EXPECT_EQ(e.steps, 501) << v.plant.dump();
+      EXPECT_TRUE(std::isfinite(e.velocity.peak)) << v.plant.dump() << " " << e.label;
+    }
+  }
+}
+
+TEST(StudyRunner, MergedShardsGiveTheSingleRunTable) {
+  const Scenario s = parse_scenario(small_study("shards"), "inline");
+  const fs::path single = fresh_dir("single"), shard0 = fresh_dir("shard0"), shard1 = fresh_dir("shard1");
+  const StudyOutcome whole = run(s, single, 2);
+  const StudyOutcome first = run(s, shard0, 1, {0, 2});
+  const StudyOutcome second = run(s, shard1, 1, {1, 2});
+  EXPECT_TRUE(first.table_path.empty());  // a shard alone is not the study
+  EXPECT_EQ(first.cells_in_shard + second.cells_in_shard, 8);
+  const std::string merged = (single / "merged.json").string();
+  merge_studies({first.study_dir, second.study_dir}, merged);
+  EXPECT_EQ(rows_of(merged), rows_of(whole.table_path));
+  EXPECT_THROW(merge_studies({first.study_dir}, merged), std::invalid_argument);  // incomplete
+  for (const fs::path& d : {single, shard0, shard1}) fs::remove_all(d);
+}
+
+TEST(StudyRunner, ResumesFromTheFinishedCellsAndRefusesAnotherStudy) {
+  const Scenario s = parse_scenario(small_study("resume"), "inline");
+  const fs::path out = fresh_dir("resume");
+  const StudyOutcome full = run(s, out, 2);
+  const std::string expected = rows_of(full.table_path);
+  fs::remove(fs::path(full.study_dir) / "cells" / "g1_r2.json");
+  fs::remove(fs::path(full.study_dir) / "table.json");
+  const StudyOutcome again = run(s, out, 2);
+  EXPECT_EQ(again.cells_resumed, 7);
+  EXPECT_EQ(again.cells_run, 1);
+  EXPECT_EQ(rows_of(again.table_path), expected);
+  nlohmann::json changed = small_study("resume");
+  changed["sampling"]["duration"] = 0.5;
+  EXPECT_THROW(run(parse_scenario(changed, "inline"), out, 1), std::invalid_argument);
+  fs::remove_all(out);
+}
+
+/// Starts `stobench run` on a 80-cell study, sends it `signal` once 5 cells are on disk, checks
+/// what the signal left, then reruns the same command and checks that the study finishes with the
+/// table of an uninterrupted run. Returns the interrupted process's wait status.
+int interrupt_then_resume(int signal, const std::string& name) {
+  const fs::path out = fresh_dir(name), reference = fresh_dir(name + "_reference");
+  fs::create_directories(out);
+  nlohmann::json study = small_study(name, 40);
+  study["sampling"]["duration"] = 1.0;
+  const std::string scenario_path = (out / (name + ".json")).string();
+  std::ofstream(scenario_path) << study.dump(2);
+  const std::string binary = STOBENCH_BINARY;
+  const pid_t child = ::fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    ::execl(binary.c_str(), binary.c_str(), "run", scenario_path.c_str(), "--out", out.c_str(), "--threads", "1",
+            "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const fs::path cells = out / name / "cells";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto finished_cells = [&] {
+    long n = 0;
+    if (fs::exists(cells)) {
+      for (const auto& e : fs::directory_iterator(cells)) n += e.path().extension() == ".json";
+    }
+    return n;
+  };
+  while (finished_cells() < 5 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(child, signal);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const long before = finished_cells();
+  EXPECT_LT(before, 80) << "the study finished before the signal; make it longer";
+  EXPECT_FALSE(fs::exists(out / name / "table.json"));
+
+  const testing::CommandResult resumed = testing::run_command(binary + " run " + testing::shell_quote(scenario_path) +
+                                                              " --out " + testing::shell_quote(out.string()) + " --quiet");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find(std::to_string(before) + " resumed from disk"), std::string::npos) << resumed.output;
+  const StudyOutcome uninterrupted = run(parse_scenario(study, "inline"), reference, 2);
+  EXPECT_EQ(rows_of((out / name / "table.json").string()), rows_of(uninterrupted.table_path));
+  fs::remove_all(out);
+  fs::remove_all(reference);
+  return status;
+}
+
+TEST(StudyRunner, AKilledRunResumesToTheUninterruptedTable) {
+  // SIGKILL mid-study: cells written before the kill are whole (atomic rename), the rest rerun.
+  const int status = interrupt_then_resume(SIGKILL, "killed");
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+}
+
+TEST(StudyRunner, SigintStopsCleanlyWithCode130AndResumes) {
+  // SIGINT: the runner finishes the cells in progress, keeps them, and exits 130.
+  const int status = interrupt_then_resume(SIGINT, "interrupted");
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+}
+
+TEST(StudyRunner, AnOutputThatCannotBeWrittenIsAClearErrorAndWritesNothing) {
+  // The output "directory" is a regular file: nothing can be created below it (root ignores
+  // permission bits, so a read-only directory would not test this as root).
+  const fs::path base = fresh_dir("unwritable");
+  fs::create_directories(base);
+  const fs::path blocker = base / "not_a_directory";
+  std::ofstream(blocker) << "x";
+  const std::string scenario_path = (base / "s.json").string();
+  std::ofstream(scenario_path) << small_study("unwritable", 1).dump();
+  const testing::CommandResult r = testing::run_command(std::string(STOBENCH_BINARY) + " run " +
+                                                        testing::shell_quote(scenario_path) + " --out " +
+                                                        testing::shell_quote(blocker.string()) + " --quiet");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("stobench: run failed: cannot create directory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(blocker.string()), std::string::npos) << r.output;
+  EXPECT_EQ(fs::file_size(blocker), 1u);
+  fs::remove_all(base);
+}
+
+TEST(StudyRunner, EveryExampleScenarioRunsInAShortVersion) {
+  for (const auto& entry : fs::directory_iterator(fs::path(STOBENCH_SOURCE_DIR) / "bench/scenarios")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["sampling"]["duration"] = std::max(0.02, 20 * j["sampling"]["delta"].get<double>());
+    j["seeds"] = {{"base", 1}, {"count", 1}};
+    j.erase("sweep");  // one grid point: the scenario's own values
+    const fs::path out = fresh_dir("example");
+    const StudyOutcome o = run(parse_scenario(j, entry.path().string()), out, 2);
+    EXPECT_FALSE(o.table_path.empty()) << entry.path();
+    fs::remove_all(out);
+  }
+}
+
+TEST(Shard, ParsesIOfNAndRejectsTheRest) {
+  const Shard s = parse_shard("2/5");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 5);
+  for (const char* bad : {"5/5", "-1/2", "1", "a/b", "1/0", "1/2x", ""}) EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
+}
+
+}  // namespace
+}  // namespace stobench

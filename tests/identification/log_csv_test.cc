@@ -1,0 +1,99 @@
+#include "identification/log_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace stobench {
+namespace {
+
+std::string bad_log(const std::string& name) { return std::string(STOBENCH_TEST_DATA_DIR) + "/bad_logs/" + name; }
+
+struct BadLog {
+  const char* file;
+  const char* where;  ///< the line and column the message must name
+  const char* what;   ///< and the problem
+};
+
+class BadLogTest : public ::testing::TestWithParam<BadLog> {};
+
+TEST_P(BadLogTest, NamesLineColumnAndProblem) {
+  const BadLog& c = GetParam();
+  try {
+    read_log_csv(bad_log(c.file));
+    FAIL() << c.file << " was read without an error";
+  } catch (const LogFormatError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(c.file), std::string::npos) << message;
+    EXPECT_NE(message.find(c.where), std::string::npos) << message;
+    EXPECT_NE(message.find(c.what), std::string::npos) << message;
+  }
+}
+
+// Line and column counted from 1, the header being line 1, as an editor shows them.
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, BadLogTest,
+    ::testing::Values(BadLog{"missing_u.csv", "line 1", "missing column u"},
+                      BadLog{"missing_q1.csv", "line 1, column 4 (u1)", "no position column q1"},
+                      BadLog{"missing_time.csv", "line 1", "missing column t"},
+                      BadLog{"non_numeric.csv", "line 4, column 2 (q)", "'abc' is not a number"},
+                      BadLog{"nan_cell.csv", "line 3, column 3 (u)", "not a finite number"},
+                      BadLog{"inf_cell.csv", "line 4, column 2 (q)", "not a finite number"},
+                      BadLog{"time_not_increasing.csv", "line 5, column 1 (t)", "does not increase"},
+                      BadLog{"duplicate_row.csv", "line 4", "duplicate row (identical to line 3)"},
+                      BadLog{"gap.csv", "line 6, column 1 (t)", "gap of"},
+                      BadLog{"short_row.csv", "line 3, column 3 (u)", "row has 2 cells, the header 3"},
+                      BadLog{"unknown_unit.csv", "line 1, column 2", "unknown unit 'furlong'"},
+                      BadLog{"blank_line_inside.csv", "line 4", "blank line inside the data"},
+                      BadLog{"duplicate_column.csv", "line 1, column 4 (q)", "duplicate column (also column 2)"},
+                      BadLog{"mixed_names.csv", "line 1", "mixes single-joint names"},
+                      BadLog{"no_header.csv", "line 1", "no header line"}),
+    [](const ::testing::TestParamInfo<BadLog>& info) {
+      std::string name = info.param.file;
+      return name.substr(0, name.find('.'));
+    });
+
+TEST(LogCsv, UnitsScalesAndColumnOrderOfATwoJointLog) {
+  const std::string text =
+      "# a comment before the header\n"
+      "u1 [mNm], t [ms], q0 [deg], u0, q1 [mm], extra\n"
+      "1000, 0, 180, 2, 1, x\n"
+      "2000, 1, 90, 3, 2, y\n"
+      "3000, 2, 0, 4, 3, z\n";
+  const MotionLog log = parse_log_csv(text, "two_joint", {.position_scale = {-1.0, 1.0}, .input_scale = {1.0, 2.0}, .max_step_ratio = 1.5});
+  ASSERT_EQ(log.joints(), 2);
+  ASSERT_EQ(log.samples(), 3);
+  EXPECT_TRUE(log.qdot.empty());
+  // Exact conversions: 1 ms = 1e-3 s, 180 deg = π rad (the sign flipped by position_scale),
+  // 1000 mNm = 1 N m (doubled by input_scale), 1 mm = 1e-3 m.
+  EXPECT_DOUBLE_EQ(log.t[1], 1e-3);
+  EXPECT_DOUBLE_EQ(log.step, 1e-3);
+  EXPECT_DOUBLE_EQ(log.q[0][0], -std::numbers::pi);
+  EXPECT_DOUBLE_EQ(log.q[1][2], 3e-3);
+  EXPECT_DOUBLE_EQ(log.u[0][1], 3.0);
+  EXPECT_DOUBLE_EQ(log.u[1][0], 2.0);
+}
+
+TEST(LogCsv, WrittenLogReadsBackExactly) {
+  MotionLog log;
+  log.t = {0.0, 0.1, 0.2, 0.3};
+  log.q = {{0.1, 1.0 / 3.0, -2.5e-7, 4.0}};
+  log.u = {{1.0, -1.0, std::numbers::pi, 0.0}};
+  log.qdot = {{0.0, 1.0, 2.0, 3.0}};
+  const MotionLog back = parse_log_csv(log_to_csv(log), "round_trip");
+  // 17 significant digits represent every double exactly.
+  EXPECT_EQ(back.t, log.t);
+  EXPECT_EQ(back.q, log.q);
+  EXPECT_EQ(back.u, log.u);
+  EXPECT_EQ(back.qdot, log.qdot);
+}
+
+TEST(LogCsv, RejectsAScaleForTheWrongNumberOfJoints) {
+  EXPECT_THROW(parse_log_csv("t,q,u\n0,0,0\n1,1,1\n2,2,2\n", "one_joint", {.position_scale = {1.0, 1.0}, .input_scale = {}}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stobench
