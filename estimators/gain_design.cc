@@ -18,8 +18,8 @@ void require_q(double q) {
 double condition5_lambda_infimum(double alpha, double f_plus) {
   require_positive(alpha, "condition (5): alpha");
   require_non_negative(f_plus, "condition (5): f_plus");
-  require(alpha > f_plus, "condition (5): alpha (" + describe_value(alpha) + ") must exceed f_plus (" +
-                              describe_value(f_plus) + ")");
+  require(alpha > f_plus,
+          "condition (5): alpha (" + describe_value(alpha) + ") must exceed f_plus (" + describe_value(f_plus) + ")");
   return std::sqrt(2.0 / (alpha - f_plus)) * (alpha + f_plus);
 }
 
@@ -62,9 +62,8 @@ SuperTwistingGains levant_gains(double lipschitz_bound) {
 }
 
 nlohmann::json to_json(const GainCheck& check) {
-  nlohmann::json j = {{"satisfied", check.satisfied},
-                      {"alpha_exceeds_f_plus", check.alpha_exceeds_f_plus},
-                      {"margin", check.margin}};
+  nlohmann::json j = {
+      {"satisfied", check.satisfied}, {"alpha_exceeds_f_plus", check.alpha_exceeds_f_plus}, {"margin", check.margin}};
   // JSON has no infinity: an unbounded lambda_min is written as null, with the reason.
   if (std::isfinite(check.lambda_min)) {
     j["lambda_min"] = check.lambda_min;

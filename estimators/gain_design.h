@@ -11,10 +11,10 @@
 namespace stobench {
 
 struct GainCheck {
-  bool satisfied = false;        ///< both inequalities of (5) hold
+  bool satisfied = false;  ///< both inequalities of (5) hold
   bool alpha_exceeds_f_plus = false;
-  double lambda_min = 0.0;       ///< the bound on λ of (5); +infinity when α <= f+
-  double margin = 0.0;           ///< λ / lambda_min − 1: > 0 when (5) holds; −1 when α <= f+
+  double lambda_min = 0.0;  ///< the bound on λ of (5); +infinity when α <= f+
+  double margin = 0.0;      ///< λ / lambda_min − 1: > 0 when (5) holds; −1 when α <= f+
 };
 
 /// Checks (5) for one coordinate. Throws std::invalid_argument when α <= 0, λ <= 0, f+ < 0,

@@ -37,7 +37,8 @@ class LevantDifferentiator : public StepsBySample<LevantDifferentiator<N>, N> {
   /// lipschitz_bound: L >= |ÿ_j| for every coordinate j.
   /// options: the discretization of the super-twisting scheme (super_twisting_step.h).
   LevantDifferentiator(const V& lipschitz_bound, double delta, SuperTwistingOptions options = {})
-      : lipschitz_bound_(checked(lipschitz_bound)), observer_(ZeroModel<N>{}, gains(lipschitz_bound_), delta, options) {}
+      : lipschitz_bound_(checked(lipschitz_bound)),
+        observer_(ZeroModel<N>{}, gains(lipschitz_bound_), delta, options) {}
 
   void reset(const Estimate<N>& x0) { observer_.reset(x0); }
   const Estimate<N>& update(double t, const V& y) { return observer_.update(t, y); }

@@ -51,7 +51,8 @@ inline void require_finite(double value, std::string_view name) {
 template <int N>
 void require_positive(const Vec<N>& values, std::string_view name) {
   for (int j = 0; j < N; ++j) {
-    if (!(std::isfinite(values[j]) && values[j] > 0.0)) require_positive(values[j], std::string(name) + "[" + std::to_string(j) + "]");
+    if (!(std::isfinite(values[j]) && values[j] > 0.0))
+      require_positive(values[j], std::string(name) + "[" + std::to_string(j) + "]");
   }
 }
 

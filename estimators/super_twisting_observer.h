@@ -91,7 +91,7 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
         implicit_step(t, y);
       } else {
         predict(options_.discretization == Discretization::kSemiImplicit ? f_
-                                                                          : model_.acceleration(t_, y_, x_.qdot, u_));
+                                                                         : model_.acceleration(t_, y_, x_.qdot, u_));
       }
     }
     stepped_ = false;
@@ -107,8 +107,8 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
       const V f = model_.acceleration(t_, y_, x_.qdot, u);
       V injection;
       for (int j = 0; j < kDim; ++j) {
-        const SuperTwistingIncrement d = explicit_super_twisting_increment(
-            y_[j] - x_.q[j], x_.qdot[j], f[j], gains_.alpha[j], gains_.lambda[j], delta_);
+        const SuperTwistingIncrement d = explicit_super_twisting_increment(y_[j] - x_.q[j], x_.qdot[j], f[j],
+                                                                           gains_.alpha[j], gains_.lambda[j], delta_);
         increment_.q[j] = d.dz1;
         increment_.qdot[j] = d.dz2;
         injection[j] = d.injection;
@@ -160,11 +160,11 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
       if (converged) break;
       // The message is built only on failure: the step allocates nothing.
       if (iteration >= kMaxImplicitIterations) {
-        throw std::invalid_argument("super_twisting.delta = " + describe_value(delta_) +
-                                    " is too large for the implicit model term (no fixed point reached at t = " +
-                                    describe_value(t_next) +
-                                    "): delta times the model's velocity Lipschitz constant must be < 1; "
-                                    "use semi_implicit");
+        throw std::invalid_argument(
+            "super_twisting.delta = " + describe_value(delta_) +
+            " is too large for the implicit model term (no fixed point reached at t = " + describe_value(t_next) +
+            "): delta times the model's velocity Lipschitz constant must be < 1; "
+            "use semi_implicit");
       }
     }
     x_ = next;
@@ -175,8 +175,8 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   Estimate<kDim> land(const V& y_next, const V& phi, V& injection) const {
     Estimate<kDim> next;
     for (int j = 0; j < kDim; ++j) {
-      const SuperTwistingPoint p = implicit_super_twisting_step(x_.q[j], x_.qdot[j], y_next[j], phi[j],
-                                                                gains_.alpha[j], gains_.lambda[j], delta_);
+      const SuperTwistingPoint p = implicit_super_twisting_step(x_.q[j], x_.qdot[j], y_next[j], phi[j], gains_.alpha[j],
+                                                                gains_.lambda[j], delta_);
       next.q[j] = p.z1;
       next.qdot[j] = p.z2;
       injection[j] = p.injection;

@@ -53,7 +53,8 @@ constexpr std::string_view discretization_name(Discretization d) {
 /// "explicit_euler, semi_implicit, implicit", for help texts and error messages.
 inline std::string discretization_names() {
   std::string names;
-  for (Discretization d : kAllDiscretizations) names += (names.empty() ? "" : ", ") + std::string(discretization_name(d));
+  for (Discretization d : kAllDiscretizations)
+    names += (names.empty() ? "" : ", ") + std::string(discretization_name(d));
   return names;
 }
 
@@ -94,8 +95,8 @@ inline SuperTwistingIncrement explicit_super_twisting_increment(double e, double
 /// Backward Euler on the set-valued sign (Brogliato, Polyakov and Efimov 2020), from
 /// z1 = z1(t_k), z2 = z2(t_k), the new sample y_next = y_{k+1} and the model term φ:
 ///   z1⁺ = z1 + δ (z2⁺ + λ |e⁺|^{1/2} s),  z2⁺ = z2 + δ (φ + α s),  s ∈ Sgn(e⁺),  e⁺ = y_next − z1⁺.
-inline SuperTwistingPoint implicit_super_twisting_step(double z1, double z2, double y_next, double phi,
-                                                       double alpha, double lambda, double delta) {
+inline SuperTwistingPoint implicit_super_twisting_step(double z1, double z2, double y_next, double phi, double alpha,
+                                                       double lambda, double delta) {
   // Substituting z2⁺ into z1⁺:  e⁺ + (δ λ |e⁺|^{1/2} + δ² α) s = b,  b = y_next − z1 − δ z2 − δ² φ.
   const double b = y_next - z1 - delta * z2 - delta * delta * phi;
   const double sliding_level = alpha * delta * delta;

@@ -12,9 +12,9 @@
 #include <sstream>
 
 #include "estimators/parameter_checks.h"
+#include "estimators/sign.h"
 #include "plants/coulomb_viscous_friction.h"
 #include "plants/friction_joint.h"
-#include "estimators/sign.h"
 #include "plants/stribeck_friction.h"
 
 namespace stobench {
@@ -383,7 +383,8 @@ class JointFit {
       std::vector<long> index;
       const std::vector<double> r = equation_residuals(sgn, &index);
       result_.equation_residuals = statistics(r);
-      ee_scale_ = loss_scale(o_, result_.equation_residuals.robust_sigma, 1e-12 * (result_.equation_residuals.rms + 1e-300));
+      ee_scale_ =
+          loss_scale(o_, result_.equation_residuals.robust_sigma, 1e-12 * (result_.equation_residuals.rms + 1e-300));
       irls_weights(o_.loss, ee_scale_, r, index, w);
       sign_ = sgn;
     }
@@ -518,8 +519,8 @@ class JointFit {
     if (o_.loss != RobustLoss::kNone) {
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
-      irls_weights(o_.loss, loss_scale(o_, statistics(r).robust_sigma, 1e-12 * (statistics(r).rms + 1e-300)), r,
-                   index, w);
+      irls_weights(o_.loss, loss_scale(o_, statistics(r).robust_sigma, 1e-12 * (statistics(r).rms + 1e-300)), r, index,
+                   w);
     }
     for (int pass = 0; pass < passes; ++pass) {
       ceres::Problem problem;
@@ -528,7 +529,8 @@ class JointFit {
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
       result_.position_residuals = statistics(r);
-      sim_scale_ = loss_scale(o_, result_.position_residuals.robust_sigma, 1e-12 * (result_.position_residuals.rms + 1e-300));
+      sim_scale_ =
+          loss_scale(o_, result_.position_residuals.robust_sigma, 1e-12 * (result_.position_residuals.rms + 1e-300));
       if (pass + 1 < passes) irls_weights(o_.loss, sim_scale_, r, index, w);
     }
   }
@@ -562,14 +564,15 @@ class JointFit {
       std::string at;
       for (int i = 0; i < L::kSize; ++i) {
         at += std::string(i ? ", " : "") +
-              (i < Law::kParameterCount ? Law::kParameterNames[i] : i == L::kInertia ? "inertia"
-                                                                : i == L::kGravity ? "gravity"
-                                                                                   : "offset") +
+              (i < Law::kParameterCount ? Law::kParameterNames[i]
+               : i == L::kInertia       ? "inertia"
+               : i == L::kGravity       ? "gravity"
+                                        : "offset") +
               " = " + describe_value(theta_[i]);
       }
       throw std::runtime_error("identification: joint " + std::to_string(joint_) +
-                               ": the parameters are not identifiable from this log (singular covariance at " +
-                               at + "); excite the joint more, or fit fewer terms");
+                               ": the parameters are not identifiable from this log (singular covariance at " + at +
+                               "); excite the joint more, or fit fewer terms");
     }
     Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c;
     cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
@@ -590,8 +593,8 @@ class JointFit {
     }
     if constexpr (requires { law_.static_friction; }) {
       // Fs = Fc + (Fs − Fc): var = c00 + c11 + 2 c01.
-      result_.parameters.push_back(
-          {"static_friction", theta_[0] + theta_[1], std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false});
+      result_.parameters.push_back({"static_friction", theta_[0] + theta_[1],
+                                    std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false});
     }
     const int nf = static_cast<int>(fitted.size());
     result_.correlation.resize(nf, nf);
@@ -687,7 +690,10 @@ class JointFit {
 };
 
 nlohmann::json to_json(const ResidualStatistics& s) {
-  return {{"count", s.count}, {"rms", s.rms}, {"max_abs", s.max_abs}, {"robust_sigma", s.robust_sigma},
+  return {{"count", s.count},
+          {"rms", s.rms},
+          {"max_abs", s.max_abs},
+          {"robust_sigma", s.robust_sigma},
           {"beyond_3_robust_sigma", s.beyond_3_sigma}};
 }
 
@@ -704,8 +710,8 @@ const char* to_string(RobustLoss loss) {
 void IdentificationOptions::validate() const {
   require_positive(stribeck_shape, "identify.stribeck_shape");
   require_positive(inertia, "identify.inertia");
-  require(smoother_half_width >= 2, "identify.smoother_half_width must be >= 2, got " +
-                                        std::to_string(smoother_half_width));
+  require(smoother_half_width >= 2,
+          "identify.smoother_half_width must be >= 2, got " + std::to_string(smoother_half_width));
   require(annealing_steps >= 1, "identify.annealing_steps must be >= 1, got " + std::to_string(annealing_steps));
   require(segment_length >= 2, "identify.segment_length must be >= 2, got " + std::to_string(segment_length));
   require(substeps >= 1, "identify.substeps must be >= 1, got " + std::to_string(substeps));
@@ -716,8 +722,8 @@ void IdentificationOptions::validate() const {
   require(threads >= 1, "identify.threads must be >= 1, got " + std::to_string(threads));
   require_non_negative(k_sigma, "identify.k_sigma");
   require_non_negative(velocity_range, "identify.velocity_range");
-  require(std::isfinite(q) && q > 0.0 && q < 1.0, "identify.q must lie strictly between 0 and 1, got " +
-                                                      describe_value(q));
+  require(std::isfinite(q) && q > 0.0 && q < 1.0,
+          "identify.q must lie strictly between 0 and 1, got " + describe_value(q));
   require(std::isfinite(lambda_safety) && lambda_safety > 1.0,
           "identify.lambda_safety must be > 1, got " + describe_value(lambda_safety));
 }
@@ -730,8 +736,8 @@ nlohmann::json IdentificationOptions::describe() const {
           {"fit_gravity", fit_gravity},
           {"fit_offset", fit_offset},
           {"smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", smoother_half_width}}},
-          {"sign_annealing", {{"kind", "tanh"}, {"steps", annealing_steps},
-                              {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
+          {"sign_annealing",
+           {{"kind", "tanh"}, {"steps", annealing_steps}, {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
           {"simulation_error", simulation_error},
           {"segment_length", segment_length},
           {"substeps", substeps},
@@ -784,32 +790,39 @@ nlohmann::json to_json(const Identification& id) {
     }
     nlohmann::json stages = nlohmann::json::array();
     for (const FitStage& s : j.stages) {
-      stages.push_back({{"name", s.name}, {"report", s.report}, {"termination", s.termination},
-                        {"iterations", s.iterations}, {"initial_cost", s.initial_cost},
-                        {"final_cost", s.final_cost}, {"seconds", s.seconds}, {"usable", s.usable}});
+      stages.push_back({{"name", s.name},
+                        {"report", s.report},
+                        {"termination", s.termination},
+                        {"iterations", s.iterations},
+                        {"initial_cost", s.initial_cost},
+                        {"final_cost", s.final_cost},
+                        {"seconds", s.seconds},
+                        {"usable", s.usable}});
     }
     nlohmann::json gains = nlohmann::json::array();
     for (const GainRecommendation& g : j.gains) {
-      gains.push_back({{"rule", g.rule}, {"alpha", g.gains.alpha}, {"lambda", g.gains.lambda},
-                       {"condition5", to_json(g.check)}});
+      gains.push_back(
+          {{"rule", g.rule}, {"alpha", g.gains.alpha}, {"lambda", g.gains.lambda}, {"condition5", to_json(g.check)}});
     }
-    joints.push_back({{"joint", j.joint},
-                      {"model", j.model},
-                      {"parameters", params},
-                      {"correlation", {{"names", j.correlation_names}, {"matrix", corr}}},
-                      {"residuals", {{"equation_error_N_m", to_json(j.equation_residuals)},
-                                     {"position_rad", to_json(j.position_residuals)}}},
-                      {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
-                      {"f_plus", {{"value", j.f_plus.total},
-                                  {"k_sigma", id.options.k_sigma},
-                                  {"velocity_range", j.f_plus.velocity_range},
-                                  {"unknown_friction", j.f_plus.unknown_friction},
-                                  {"velocity_mismatch", j.f_plus.velocity_mismatch},
-                                  {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
-                                  {"at_estimate", j.f_plus.at_estimate},
-                                  {"acceleration_bound", j.f_plus.acceleration_bound}}},
-                      {"gains", gains},
-                      {"solver_stages", stages}});
+    joints.push_back(
+        {{"joint", j.joint},
+         {"model", j.model},
+         {"parameters", params},
+         {"correlation", {{"names", j.correlation_names}, {"matrix", corr}}},
+         {"residuals",
+          {{"equation_error_N_m", to_json(j.equation_residuals)}, {"position_rad", to_json(j.position_residuals)}}},
+         {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
+         {"f_plus",
+          {{"value", j.f_plus.total},
+           {"k_sigma", id.options.k_sigma},
+           {"velocity_range", j.f_plus.velocity_range},
+           {"unknown_friction", j.f_plus.unknown_friction},
+           {"velocity_mismatch", j.f_plus.velocity_mismatch},
+           {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
+           {"at_estimate", j.f_plus.at_estimate},
+           {"acceleration_bound", j.f_plus.acceleration_bound}}},
+         {"gains", gains},
+         {"solver_stages", stages}});
   }
   return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"joints", joints}};
 }

@@ -52,15 +52,15 @@ struct IdentificationOptions {
   int substeps = 1;              ///< RK4 steps per sample interval inside the cost
   double sliding_margin = 0.02;  ///< a segment is sliding if |v| > this × max |v| throughout
   RobustLoss loss = RobustLoss::kHuber;
-  double loss_scale = 0.0;       ///< 0: 1.345 (Huber) or 2.385 (Cauchy) robust standard deviations
+  double loss_scale = 0.0;  ///< 0: 1.345 (Huber) or 2.385 (Cauchy) robust standard deviations
   int max_iterations = 100;
   int threads = 1;
 
-  double k_sigma = 3.0;          ///< f+ is evaluated k standard errors towards the larger bound
-  double velocity_range = 0.0;   ///< |q̇| <= this for f+; 0: the largest |v| in the log
-  bool nominal_viscous = true;   ///< the observer's model holds J, G, c and σ2 q̇ (else no friction)
-  double q = 0.5;                ///< the q of condition (5)
-  double lambda_safety = 1.1;    ///< λ = this × the λ bound of (5)
+  double k_sigma = 3.0;         ///< f+ is evaluated k standard errors towards the larger bound
+  double velocity_range = 0.0;  ///< |q̇| <= this for f+; 0: the largest |v| in the log
+  bool nominal_viscous = true;  ///< the observer's model holds J, G, c and σ2 q̇ (else no friction)
+  double q = 0.5;               ///< the q of condition (5)
+  double lambda_safety = 1.1;   ///< λ = this × the λ bound of (5)
 
   void validate() const;
   nlohmann::json describe() const;
@@ -96,12 +96,12 @@ struct ResidualStatistics {
 
 /// f+ of condition (5), term by term (each an acceleration bound).
 struct FPlusBound {
-  double velocity_range = 0.0;        ///< |q̇| <= this
-  double unknown_friction = 0.0;      ///< max |ξ| = max |P_unknown(q̇)| / J, at the k-σ parameters
-  double velocity_mismatch = 0.0;     ///< |f(x2) − f(x̂2)| <= σ2 |e2| / J with |e2| <= range
-  double nominal_uncertainty = 0.0;   ///< k σ of G, c and J in the observer's model
+  double velocity_range = 0.0;       ///< |q̇| <= this
+  double unknown_friction = 0.0;     ///< max |ξ| = max |P_unknown(q̇)| / J, at the k-σ parameters
+  double velocity_mismatch = 0.0;    ///< |f(x2) − f(x̂2)| <= σ2 |e2| / J with |e2| <= range
+  double nominal_uncertainty = 0.0;  ///< k σ of G, c and J in the observer's model
   double total = 0.0;
-  double at_estimate = 0.0;           ///< the same bound at the estimate itself (no margin)
+  double at_estimate = 0.0;  ///< the same bound at the estimate itself (no margin)
   /// max |q̈| along the log by the identified model: the Lipschitz bound L a model-free
   /// differentiator (Levant 1998) needs, since for it all of q̈ is unknown.
   double acceleration_bound = 0.0;
@@ -118,16 +118,16 @@ struct JointIdentification {
   std::vector<ParameterEstimate> parameters;   ///< fitted coordinates, then derived values
   std::vector<std::string> correlation_names;  ///< the fitted parameters, in matrix order
   Eigen::MatrixXd correlation;
-  ResidualStatistics equation_residuals;       ///< [N m] at the equation-error estimate
-  ResidualStatistics position_residuals;       ///< [rad] of the simulation-error fit
+  ResidualStatistics equation_residuals;  ///< [N m] at the equation-error estimate
+  ResidualStatistics position_residuals;  ///< [rad] of the simulation-error fit
   std::vector<FitStage> stages;
   long sliding_segments = 0;
   long segments = 0;
   FPlusBound f_plus;
-  std::vector<GainRecommendation> gains;       ///< condition (5), then Levant's rule
-  nlohmann::json model;                        ///< the fitted FrictionJoint's describe()
-  std::vector<double> simulated_position;      ///< per sample; NaN outside sliding segments
-  std::vector<double> smoothed_velocity;       ///< the smoother's (or the log's) velocity
+  std::vector<GainRecommendation> gains;   ///< condition (5), then Levant's rule
+  nlohmann::json model;                    ///< the fitted FrictionJoint's describe()
+  std::vector<double> simulated_position;  ///< per sample; NaN outside sliding segments
+  std::vector<double> smoothed_velocity;   ///< the smoother's (or the log's) velocity
 
   /// The estimate of a parameter by name (throws std::invalid_argument if there is none).
   const ParameterEstimate& parameter(const std::string& name) const;

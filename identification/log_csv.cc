@@ -60,8 +60,8 @@ std::optional<double> unit_factor(Quantity quantity, const std::string& unit) {
       {"rad", 1.0}, {"deg", std::numbers::pi / 180.0}, {"m", 1.0}, {"mm", 1e-3}};
   static const std::map<std::string, double> velocity = {
       {"rad/s", 1.0}, {"deg/s", std::numbers::pi / 180.0}, {"m/s", 1.0}, {"mm/s", 1e-3}};
-  static const std::map<std::string, double> input = {{"N", 1.0}, {"Nm", 1.0}, {"N m", 1.0}, {"N*m", 1.0},
-                                                      {"mNm", 1e-3}};
+  static const std::map<std::string, double> input = {
+      {"N", 1.0}, {"Nm", 1.0}, {"N m", 1.0}, {"N*m", 1.0}, {"mNm", 1e-3}};
   const std::map<std::string, double>& table = quantity == Quantity::kTime       ? time
                                                : quantity == Quantity::kPosition ? position
                                                : quantity == Quantity::kVelocity ? velocity
@@ -92,14 +92,14 @@ std::optional<std::pair<Quantity, int>> parse_name(const std::string& name) {
 
 void LogReadOptions::validate() const {
   for (std::size_t j = 0; j < position_scale.size(); ++j) {
-    require(std::isfinite(position_scale[j]) && position_scale[j] != 0.0,
-            "log.position_scale[" + std::to_string(j) + "] must be finite and non-zero, got " +
-                describe_value(position_scale[j]));
+    require(std::isfinite(position_scale[j]) && position_scale[j] != 0.0, "log.position_scale[" + std::to_string(j) +
+                                                                              "] must be finite and non-zero, got " +
+                                                                              describe_value(position_scale[j]));
   }
   for (std::size_t j = 0; j < input_scale.size(); ++j) {
-    require(std::isfinite(input_scale[j]) && input_scale[j] != 0.0,
-            "log.input_scale[" + std::to_string(j) + "] must be finite and non-zero, got " +
-                describe_value(input_scale[j]));
+    require(std::isfinite(input_scale[j]) && input_scale[j] != 0.0, "log.input_scale[" + std::to_string(j) +
+                                                                        "] must be finite and non-zero, got " +
+                                                                        describe_value(input_scale[j]));
   }
   require(std::isfinite(max_step_ratio) && max_step_ratio > 1.0,
           "log.max_step_ratio must be > 1, got " + describe_value(max_step_ratio));
@@ -145,8 +145,8 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
     }
     if (quantity != Quantity::kTime) (joint < 0 ? single_joint_names : numbered_names) = true;
     const std::pair key{quantity, std::max(joint, 0)};
-    if (index.count(key)) error.cell(header_line, c + 1, names[c], "duplicate column (also column " +
-                                                                        std::to_string(index[key] + 1) + ")");
+    if (index.count(key))
+      error.cell(header_line, c + 1, names[c], "duplicate column (also column " + std::to_string(index[key] + 1) + ")");
     index[key] = static_cast<int>(c);
     columns[c] = Column{quantity, std::max(joint, 0), factor};
   }
@@ -163,8 +163,9 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
   const bool has_velocity = index.count({Quantity::kVelocity, 0}) > 0;
   for (const auto& [key, c] : index) {
     if (key.first != Quantity::kTime && key.second >= joints) {
-      error.cell(header_line, c + 1, names[c], "joint " + std::to_string(key.second) + " has no position column " +
-                                                   joint_name("q", key.second) + " (joints must be numbered from 0)");
+      error.cell(header_line, c + 1, names[c],
+                 "joint " + std::to_string(key.second) + " has no position column " + joint_name("q", key.second) +
+                     " (joints must be numbered from 0)");
     }
   }
   for (int j = 0; j < joints; ++j) {
@@ -203,8 +204,8 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
       error.cell(line_number, column, column <= static_cast<int>(names.size()) ? names[column - 1] : "extra",
                  "row has " + std::to_string(cells.size()) + " cells, the header " + std::to_string(names.size()));
     }
-    if (cells == previous_cells) error.line(line_number, "duplicate row (identical to line " +
-                                                             std::to_string(row_lines.back()) + ")");
+    if (cells == previous_cells)
+      error.line(line_number, "duplicate row (identical to line " + std::to_string(row_lines.back()) + ")");
     for (std::size_t c = 0; c < cells.size(); ++c) {
       if (!columns[c]) continue;
       const std::string& cell = cells[c];
@@ -218,9 +219,9 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
       switch (col.quantity) {
         case Quantity::kTime:
           if (!log.t.empty() && value * col.to_si <= log.t.back()) {
-            error.cell(line_number, c + 1, names[c], "time " + cell + " does not increase (line " +
-                                                         std::to_string(row_lines.back()) + " has " +
-                                                         previous_cells[c] + ")");
+            error.cell(line_number, c + 1, names[c],
+                       "time " + cell + " does not increase (line " + std::to_string(row_lines.back()) + " has " +
+                           previous_cells[c] + ")");
           }
           log.t.push_back(value * col.to_si);
           break;
@@ -238,8 +239,8 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
     row_lines.push_back(line_number);
     previous_cells = cells;
   }
-  if (log.t.size() < 3) error.line(line_number, "the log has " + std::to_string(log.t.size()) +
-                                                    " rows; at least 3 are needed");
+  if (log.t.size() < 3)
+    error.line(line_number, "the log has " + std::to_string(log.t.size()) + " rows; at least 3 are needed");
 
   std::vector<double> steps(log.t.size() - 1);
   for (std::size_t k = 1; k < log.t.size(); ++k) steps[k - 1] = log.t[k] - log.t[k - 1];

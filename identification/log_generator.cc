@@ -13,8 +13,12 @@ void LogNoise::validate() const {
 }
 
 nlohmann::json LogNoise::describe() const {
-  return {{"position_std", position_std}, {"quantization", quantization}, {"outlier_fraction", outlier_fraction},
-          {"outlier_size", outlier_size}, {"seed", seed}, {"generator", "xoshiro256** seeded by SplitMix64, Box-Muller"}};
+  return {{"position_std", position_std},
+          {"quantization", quantization},
+          {"outlier_fraction", outlier_fraction},
+          {"outlier_size", outlier_size},
+          {"seed", seed},
+          {"generator", "xoshiro256** seeded by SplitMix64, Box-Muller"}};
 }
 
 void add_position_noise(MotionLog& log, const LogNoise& noise) {

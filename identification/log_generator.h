@@ -22,10 +22,10 @@ namespace stobench {
 /// What is added to the positions of a log after the sensor: Gaussian noise, quantization and
 /// outliers, none by default.
 struct LogNoise {
-  double position_std = 0.0;    ///< σ [rad]
-  double quantization = 0.0;    ///< Δ [rad]; 0: none
+  double position_std = 0.0;      ///< σ [rad]
+  double quantization = 0.0;      ///< Δ [rad]; 0: none
   double outlier_fraction = 0.0;  ///< p: the share of samples with a spike
-  double outlier_size = 0.0;    ///< s [rad]: a spike adds +s (a sensor glitch)
+  double outlier_size = 0.0;      ///< s [rad]: a spike adds +s (a sensor glitch)
   uint64_t seed = 1;
 
   void validate() const;

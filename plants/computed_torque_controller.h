@@ -23,11 +23,11 @@ class TrackingController {
   using V = Vec<kDim>;
 
   struct Options {
-    bool computed_torque = true;   ///< false: plain PD
-    V kp = V::Constant(100.0);     ///< Kp > 0 (computed torque: ω_n², per joint)
-    V kd = V::Constant(20.0);      ///< Kd > 0 (computed torque: 2 ζ ω_n)
+    bool computed_torque = true;     ///< false: plain PD
+    V kp = V::Constant(100.0);       ///< Kp > 0 (computed torque: ω_n², per joint)
+    V kd = V::Constant(20.0);        ///< Kd > 0 (computed torque: 2 ζ ω_n)
     V amplitude = V::Constant(0.5);  ///< a [rad]
-    double omega = 1.0;            ///< ω [rad/s]
+    double omega = 1.0;              ///< ω [rad/s]
 
     void validate() const {
       require_positive(kp, "tracking.kp");
@@ -56,8 +56,7 @@ class TrackingController {
     const V feedback = options_.kp.cwiseProduct(e) + options_.kd.cwiseProduct(edot);
     if (!options_.computed_torque) return feedback;
     const V qddot_ref = -options_.amplitude * (options_.omega * options_.omega * s);
-    return model_.mass_matrix(q) * (qddot_ref + feedback) + model_.coriolis_forces(q, qdot) +
-           model_.gravity_forces(q);
+    return model_.mass_matrix(q) * (qddot_ref + feedback) + model_.coriolis_forces(q, qdot) + model_.gravity_forces(q);
   }
 
   nlohmann::json describe() const {

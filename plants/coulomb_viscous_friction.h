@@ -22,8 +22,8 @@ namespace stobench {
 
 template <typename P>
 struct BasicCoulombViscousFriction {
-  P coulomb = P(0);  ///< Fc >= 0, the Coulomb (dry) level
-  P viscous = P(0);  ///< b >= 0, the viscous coefficient
+  P coulomb = P(0);          ///< Fc >= 0, the Coulomb (dry) level
+  P viscous = P(0);          ///< b >= 0, the viscous coefficient
   P static_friction = P(0);  ///< Fs: the level held at rest when above Fc (0 or <= Fc: no stiction)
 
   template <typename V>

@@ -26,8 +26,8 @@ template <typename P>
 struct BasicLuGreFriction {
   static constexpr int kStates = 1;  ///< the bristle deflection z
 
-  P bristle_stiffness = P(1e5);            ///< σ0 > 0 [N/m]
-  P bristle_damping = P(std::sqrt(1e5));   ///< σ1 >= 0 [N s/m]
+  P bristle_stiffness = P(1e5);           ///< σ0 > 0 [N/m]
+  P bristle_damping = P(std::sqrt(1e5));  ///< σ1 >= 0 [N s/m]
   /// g(v) and σ2: Fc = 1, Fs = 1.5, vs = 0.001, σ2 = 0.4, shape 2 (the 1995 paper's values).
   BasicStribeckFriction<P> steady_state{};
 

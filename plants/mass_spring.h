@@ -50,10 +50,8 @@ struct BasicMassSpring {
   }
 
   nlohmann::json describe() const {
-    return {{"plant", "mass_spring"},
-            {"mass", mass},
-            {"stiffness", stiffness},
-            {"friction", joint_friction.describe()}};
+    return {
+        {"plant", "mass_spring"}, {"mass", mass}, {"stiffness", stiffness}, {"friction", joint_friction.describe()}};
   }
 };
 

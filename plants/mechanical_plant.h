@@ -37,7 +37,8 @@ using FrictionOf = std::remove_cvref_t<decltype(std::declval<const Plant&>().fri
 /// force(v, z). The truth simulator integrates its state; static laws have none.
 template <class F>
 concept DynamicFriction = requires(const F f, double v) {
-  requires F::kStates > 0;
+  requires F::kStates >
+  0;
   { f.state_rate(v, v) } -> std::convertible_to<double>;
   { f.force(v, v) } -> std::convertible_to<double>;
   { f.stiffness_rate(v) } -> std::convertible_to<double>;

@@ -11,8 +11,8 @@
 #include <utility>
 
 #include "estimators/parameter_checks.h"
-#include "plants/mechanical_plant.h"
 #include "estimators/sign.h"
+#include "plants/mechanical_plant.h"
 
 namespace stobench {
 
@@ -41,8 +41,7 @@ class PlantNominalModel {
 
   /// f(t, q, q̇, u); T is double, or an autodiff scalar for the EKF's Jacobian.
   template <typename T>
-  Vec<kDim, T> acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot,
-                            const Vec<kDim, T>& u) const {
+  Vec<kDim, T> acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot, const Vec<kDim, T>& u) const {
     Vec<kDim, T> generalized_force = u - plant_.coriolis_forces(q, qdot);
     if constexpr (DrivenPlant<Plant>) generalized_force += drive_forces_of(plant_, t).template cast<T>();
     if (terms_.gravity) generalized_force -= plant_.gravity_forces(q);
@@ -71,9 +70,9 @@ struct ModelMismatch {
   double parameter_fraction = 0.0;  ///< e.g. 0.1: the model's parameters are 10 % too large
 
   void validate() const {
-    require(std::isfinite(parameter_fraction) && parameter_fraction > -1.0,
-            "model_mismatch.parameter_fraction must be a finite number > -1, got " +
-                describe_value(parameter_fraction));
+    require(
+        std::isfinite(parameter_fraction) && parameter_fraction > -1.0,
+        "model_mismatch.parameter_fraction must be a finite number > -1, got " + describe_value(parameter_fraction));
   }
   nlohmann::json describe() const { return {{"parameter_fraction", parameter_fraction}}; }
 };

@@ -81,9 +81,9 @@ struct ChirpInput {
 
 template <int N>
 struct MultisineInput {
-  std::vector<double> amplitudes{}; ///< A_i
-  std::vector<double> frequencies{};///< f_i [Hz]
-  std::vector<double> phases{};     ///< φ_i [rad]; empty: Schroeder phases −π i (i + 1) / K
+  std::vector<double> amplitudes{};   ///< A_i
+  std::vector<double> frequencies{};  ///< f_i [Hz]
+  std::vector<double> phases{};       ///< φ_i [rad]; empty: Schroeder phases −π i (i + 1) / K
 
   void validate() const {
     require(!amplitudes.empty(), "multisine.amplitudes must not be empty");

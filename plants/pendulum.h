@@ -16,10 +16,10 @@ struct Pendulum {
   static constexpr int kDim = 1;
   using Friction = CoulombViscousFriction;
 
-  double mass = 0.2;      ///< M [kg]
-  double gravity = 9.81;  ///< g [m/s²]
-  double length = 0.3;    ///< L [m]
-  double inertia = 0.05;  ///< J [kg m²]
+  double mass = 0.2;                                         ///< M [kg]
+  double gravity = 9.81;                                     ///< g [m/s²]
+  double length = 0.3;                                       ///< L [m]
+  double inertia = 0.05;                                     ///< J [kg m²]
   Friction joint_friction{.coulomb = 0.25, .viscous = 0.2};  ///< Ps [N m], Vs [N m s]
 
   /// The paper's values: M = 0.2, g = 9.81, L = 0.3, J = 0.05, Vs = 0.2, Ps = 0.25.

@@ -55,10 +55,10 @@ struct SamplingOptions {
 
 template <int N>
 struct SampledRun {
-  std::vector<Sample<N>> samples;    ///< what an estimator is fed: t_k, y_k, u_k
-  std::vector<Estimate<N>> truth;    ///< x(t'_k), at the actual sampling instants
+  std::vector<Sample<N>> samples;       ///< what an estimator is fed: t_k, y_k, u_k
+  std::vector<Estimate<N>> truth;       ///< x(t'_k), at the actual sampling instants
   std::vector<double> sample_instants;  ///< t'_k (= t_k without jitter)
-  std::vector<Estimate<N>> fed_back; ///< the estimator's x̂(t_k), when the controller was fed it
+  std::vector<Estimate<N>> fed_back;    ///< the estimator's x̂(t_k), when the controller was fed it
 };
 
 namespace detail {
@@ -109,9 +109,7 @@ SampledRun<Plant::kDim> simulate_sampled(const Plant& plant, const Controller& c
                                          const Estimate<Plant::kDim>& x0, const SamplingOptions& options) {
   return detail::sample_closed_loop(
       plant, controller, x0, options,
-      [](double, const Vec<Plant::kDim>&, const Estimate<Plant::kDim>& x) -> const Estimate<Plant::kDim>& {
-        return x;
-      },
+      [](double, const Vec<Plant::kDim>&, const Estimate<Plant::kDim>& x) -> const Estimate<Plant::kDim>& { return x; },
       [](const Vec<Plant::kDim>&) {});
 }
 

@@ -41,12 +41,9 @@ struct SensorOptions {
   }
 
   nlohmann::json describe() const {
-    return {{"noise", noise.describe()},
-            {"quantization", quantization.describe()},
-            {"delay_samples", delay_samples},
-            {"jitter_fraction", jitter_fraction},
-            {"faults", faults.describe()},
-            {"seed", seed}};
+    return {{"noise", noise.describe()},      {"quantization", quantization.describe()},
+            {"delay_samples", delay_samples}, {"jitter_fraction", jitter_fraction},
+            {"faults", faults.describe()},    {"seed", seed}};
   }
 };
 
@@ -54,7 +51,9 @@ template <int N>
 class Sensor {
  public:
   explicit Sensor(const SensorOptions& options)
-      : options_((options.validate(), options)), rng_(options.seed), fault_rng_(~options.seed),
+      : options_((options.validate(), options)),
+        rng_(options.seed),
+        fault_rng_(~options.seed),
         delay_line_(static_cast<std::size_t>(options.delay_samples) + 1) {}
 
   /// The offset j_{k+1} of the next sampling instant from its nominal time, for interval delta.

@@ -57,12 +57,9 @@ struct BasicStickSlipRig {
   }
 
   nlohmann::json describe() const {
-    return {{"plant", "stick_slip_rig"},
-            {"mass", mass},
-            {"stiffness", stiffness},
-            {"drive_velocity", drive_velocity},
-            {"drive_start", drive_start},
-            {"friction", joint_friction.describe()}};
+    return {{"plant", "stick_slip_rig"},  {"mass", mass},
+            {"stiffness", stiffness},     {"drive_velocity", drive_velocity},
+            {"drive_start", drive_start}, {"friction", joint_friction.describe()}};
   }
 };
 

@@ -15,11 +15,11 @@ namespace stobench {
 
 template <typename P>
 struct BasicStribeckFriction {
-  P coulomb = P(1);           ///< Fc, the Coulomb level
-  P static_friction = P(1.5); ///< Fs >= Fc, the level at rest
+  P coulomb = P(1);                ///< Fc, the Coulomb level
+  P static_friction = P(1.5);      ///< Fs >= Fc, the level at rest
   P stribeck_velocity = P(0.001);  ///< vs > 0
-  P viscous = P(0.4);         ///< σ2 >= 0
-  double shape = 2.0;         ///< δ, the Stribeck exponent (not fitted)
+  P viscous = P(0.4);              ///< σ2 >= 0
+  double shape = 2.0;              ///< δ, the Stribeck exponent (not fitted)
 
   /// g(v) = Fc + (Fs − Fc) exp(−|v/vs|^δ): the dry level at velocity v.
   template <typename V>
@@ -65,8 +65,8 @@ struct BasicStribeckFriction {
   /// This law with its fitted parameters replaced by p (of any scalar); the shape δ is kept.
   template <typename T>
   BasicStribeckFriction<T> with_parameters(const T* p) const {
-    return {.coulomb = p[0], .static_friction = p[0] + p[1], .stribeck_velocity = p[2], .viscous = p[3],
-            .shape = shape};
+    return {
+        .coulomb = p[0], .static_friction = p[0] + p[1], .stribeck_velocity = p[2], .viscous = p[3], .shape = shape};
   }
   void to_parameters(P* p) const {
     p[0] = coulomb;
@@ -87,8 +87,8 @@ struct BasicStribeckFriction {
     require_positive(stribeck_velocity, "friction.stribeck_velocity");
     require_positive(shape, "friction.shape");
     require(std::isfinite(static_friction) && static_friction >= coulomb,
-            "friction.static_friction must be finite and >= friction.coulomb (" + describe_value(coulomb) +
-                "), got " + describe_value(static_friction));
+            "friction.static_friction must be finite and >= friction.coulomb (" + describe_value(coulomb) + "), got " +
+                describe_value(static_friction));
   }
 
   /// A bound on |P(v)| for |v| <= v_max (g(v) <= max(Fs, Fc)).

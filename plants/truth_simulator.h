@@ -86,7 +86,7 @@ class TruthSimulator {
     z_.setZero();
     events_ = 0;
     for (int j = 0; j < kDim; ++j) {
-      mode_[j] = qdot0[j] > 0 ? JointMode::kSlidingPositive
+      mode_[j] = qdot0[j] > 0   ? JointMode::kSlidingPositive
                  : qdot0[j] < 0 ? JointMode::kSlidingNegative
                                 : JointMode::kStuck;
     }
@@ -131,11 +131,7 @@ class TruthSimulator {
   const Plant& plant() const { return plant_; }
 
   /// The acceleration in the current modes (stuck joints: zero); static friction laws.
-  V acceleration(const V& u) const
-    requires(!kDynamicFriction)
-  {
-    return acceleration(t_, q_, qdot_, u, mode_);
-  }
+  V acceleration(const V& u) const requires(!kDynamicFriction) { return acceleration(t_, q_, qdot_, u, mode_); }
 
  private:
   using Modes = std::array<JointMode, kDim>;
@@ -233,7 +229,10 @@ class TruthSimulator {
       double lo = 0.0, hi = remaining;
       for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {
         const double mid = 0.5 * (lo + hi);
-        if (velocity_reversed(rk4(q_, qdot_, u, mid).qdot)) hi = mid; else lo = mid;
+        if (velocity_reversed(rk4(q_, qdot_, u, mid).qdot))
+          hi = mid;
+        else
+          lo = mid;
       }
       next = rk4(q_, qdot_, u, hi);
       q_ = next.q;
@@ -298,7 +297,7 @@ class TruthSimulator {
       remaining -= piece;
     }
     for (int j = 0; j < kDim; ++j) {
-      mode_[j] = qdot_[j] > 0 ? JointMode::kSlidingPositive
+      mode_[j] = qdot_[j] > 0   ? JointMode::kSlidingPositive
                  : qdot_[j] < 0 ? JointMode::kSlidingNegative
                                 : JointMode::kStuck;
     }

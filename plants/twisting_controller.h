@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "estimators/parameter_checks.h"
-#include "estimators/types.h"
 #include "estimators/sign.h"
+#include "estimators/types.h"
 
 namespace stobench {
 
@@ -38,7 +38,7 @@ struct TwistingController {
   }
 
   nlohmann::json describe() const {
-    return {{"controller", "twisting"}, {"r1", r1}, {"r2", r2}, {"reference", "amplitude*sin(omega*t)"},
+    return {{"controller", "twisting"}, {"r1", r1},      {"r2", r2}, {"reference", "amplitude*sin(omega*t)"},
             {"amplitude", amplitude},   {"omega", omega}};
   }
 };

@@ -23,15 +23,15 @@ struct BasicTwoLinkArm {
   static constexpr int kDim = 2;
   using Friction = FrictionLaw;
 
-  double mass1 = 1.0;                 ///< m1 [kg]
-  double mass2 = 1.0;                 ///< m2 [kg]
-  double length1 = 1.0;               ///< l1 [m]
-  double length2 = 1.0;               ///< l2 [m] (kinematics only)
-  double center1 = 0.5;               ///< lc1 [m], joint 1 to link 1's centre of mass
-  double center2 = 0.5;               ///< lc2 [m]
-  double inertia1 = 1.0 / 12.0;       ///< I1 [kg m²] about link 1's centre of mass
-  double inertia2 = 1.0 / 12.0;       ///< I2 [kg m²]
-  double gravity = 9.81;              ///< g [m/s²]
+  double mass1 = 1.0;            ///< m1 [kg]
+  double mass2 = 1.0;            ///< m2 [kg]
+  double length1 = 1.0;          ///< l1 [m]
+  double length2 = 1.0;          ///< l2 [m] (kinematics only)
+  double center1 = 0.5;          ///< lc1 [m], joint 1 to link 1's centre of mass
+  double center2 = 0.5;          ///< lc2 [m]
+  double inertia1 = 1.0 / 12.0;  ///< I1 [kg m²] about link 1's centre of mass
+  double inertia2 = 1.0 / 12.0;  ///< I2 [kg m²]
+  double gravity = 9.81;         ///< g [m/s²]
   std::array<Friction, 2> joint_friction{Friction{.coulomb = 0.5, .viscous = 0.1},
                                          Friction{.coulomb = 0.3, .viscous = 0.05}};
 
@@ -105,9 +105,16 @@ struct BasicTwoLinkArm {
   }
 
   nlohmann::json describe() const {
-    return {{"plant", "two_link_arm"}, {"mass1", mass1},       {"mass2", mass2},         {"length1", length1},
-            {"length2", length2},      {"center1", center1},   {"center2", center2},     {"inertia1", inertia1},
-            {"inertia2", inertia2},    {"gravity", gravity},
+    return {{"plant", "two_link_arm"},
+            {"mass1", mass1},
+            {"mass2", mass2},
+            {"length1", length1},
+            {"length2", length2},
+            {"center1", center1},
+            {"center2", center2},
+            {"inertia1", inertia1},
+            {"inertia2", inertia2},
+            {"gravity", gravity},
             {"friction", {joint_friction[0].describe(), joint_friction[1].describe()}}};
   }
 };

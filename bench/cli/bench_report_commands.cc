@@ -4,17 +4,18 @@
 #include <memory>
 #include <string>
 
-#include "bench/timing/bench_report.h"
 #include "bench/cli/commands.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/provenance.h"
+#include "bench/timing/bench_report.h"
 
 namespace stobench {
 
 void add_bench_report_commands(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "bench-report", "render a stobench_benchmarks --benchmark_out JSON file as a Markdown table of ns per step "
-                      "and the ratio to each row's floor");
+  auto* cmd =
+      app.add_subcommand("bench-report",
+                         "render a stobench_benchmarks --benchmark_out JSON file as a Markdown table of ns per step "
+                         "and the ratio to each row's floor");
   auto file = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("file", *file, "the JSON file written by stobench_benchmarks --benchmark_out")->required();

@@ -35,8 +35,7 @@ void print_study(const DiscretizationStudy& study, const PaperExampleConfig& con
   for (const DiscretizationFit& f : study.fits) {
     std::printf("  %-15s slopes: e1 %s (theory 2), e2 %.3f (theory 1); gamma1 %.4g, gamma2 %.4g\n",
                 std::string(discretization_name(f.discretization)).c_str(),
-                f.position ? std::to_string(f.position->slope).c_str() : "n/a", f.velocity.slope, f.gamma1,
-                f.gamma2);
+                f.position ? std::to_string(f.position->slope).c_str() : "n/a", f.velocity.slope, f.gamma1, f.gamma2);
   }
 }
 
@@ -68,8 +67,7 @@ void add_discretization_commands(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "discretizations", "compare the observer's discretizations against delta: accuracy, chattering, cost");
   PaperExampleConfig& c = options->config;
-  cmd->add_option("--schemes", options->schemes, "discretizations: " + discretization_names())
-      ->capture_default_str();
+  cmd->add_option("--schemes", options->schemes, "discretizations: " + discretization_names())->capture_default_str();
   cmd->add_option("--deltas", options->deltas, "sampling intervals [s]")->capture_default_str();
   cmd->add_option("--duration", c.duration, "simulated time [s]")->capture_default_str();
   cmd->add_option("--alpha", c.alpha, "observer gain alpha")->capture_default_str();

@@ -62,16 +62,15 @@ void run_identify(const IdentifyCommand& c) {
   options.fit_inertia = !c.known_inertia;
   const Identification id = identify(log, options);
   print_summary(id, log);
-  const nlohmann::json doc = {{"schema", kIdentificationSchema},
-                              {"kind", "friction_identification"},
-                              {"provenance", provenance_json()},
-                              {"log", {{"path", c.log_path}, {"samples", log.samples()}, {"joints", log.joints()},
-                                       {"step", log.step}}},
-                              {"results", to_json(id)}};
+  const nlohmann::json doc = {
+      {"schema", kIdentificationSchema},
+      {"kind", "friction_identification"},
+      {"provenance", provenance_json()},
+      {"log", {{"path", c.log_path}, {"samples", log.samples()}, {"joints", log.joints()}, {"step", log.step}}},
+      {"results", to_json(id)}};
   const std::filesystem::path out(c.out);
-  const std::string fit_path = c.fit_csv_path.empty()
-                                   ? (out.parent_path() / (out.stem().string() + "_fit.csv")).string()
-                                   : c.fit_csv_path;
+  const std::string fit_path =
+      c.fit_csv_path.empty() ? (out.parent_path() / (out.stem().string() + "_fit.csv")).string() : c.fit_csv_path;
   // The fit trace first: id.json, the file a user acts on, appears only when everything worked.
   std::string fit;
   for (const JointIdentification& j : id.joints) {
@@ -100,8 +99,8 @@ nlohmann::json simulate_log_scenario(const SimulateLogCommand& c) {
   } else {
     std::string names;
     for (const std::string& n : built_in_log_scenario_names()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("simulate-log: \"" + c.scenario + "\" is neither a scenario file nor a built-in name (" +
-                                names + ")");
+    throw std::invalid_argument("simulate-log: \"" + c.scenario +
+                                "\" is neither a scenario file nor a built-in name (" + names + ")");
   }
   // Each override goes into its section, unless the section is not an object: parse_scenario
   // then reports it at its path.
@@ -118,8 +117,8 @@ nlohmann::json simulate_log_scenario(const SimulateLogCommand& c) {
   if (nlohmann::json* measurement = c.noise || c.quantization ? section("measurement") : nullptr) {
     if (c.noise) {
       // 0 is no noise; a negative σ is left for the scenario's check to reject.
-      (*measurement)["noise"] = *c.noise == 0.0 ? nlohmann::json{{"kind", "none"}}
-                                                : nlohmann::json{{"kind", "gaussian"}, {"std", *c.noise}};
+      (*measurement)["noise"] =
+          *c.noise == 0.0 ? nlohmann::json{{"kind", "none"}} : nlohmann::json{{"kind", "gaussian"}, {"std", *c.noise}};
     }
     if (c.quantization && *c.quantization != 0.0) (*measurement)["quantization"] = {{"resolution", *c.quantization}};
     if (c.quantization && *c.quantization == 0.0) measurement->erase("quantization");
@@ -131,8 +130,8 @@ void run_simulate_log(const SimulateLogCommand& c) {
   const SimulatedLog log = simulate_log(simulate_log_scenario(c), c.scenario, c.options);
   write_file_atomically(c.out, simulated_log_csv(log));
   std::printf("simulated %ld samples of %d joint(s) of %s (seed %llu); wrote %s\n", log.run.log.samples(),
-              log.run.log.joints(), c.scenario.c_str(), static_cast<unsigned long long>(log.header["seed"].get<std::uint64_t>()),
-              c.out.c_str());
+              log.run.log.joints(), c.scenario.c_str(),
+              static_cast<unsigned long long>(log.header["seed"].get<std::uint64_t>()), c.out.c_str());
 }
 
 }  // namespace
@@ -143,11 +142,11 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_option("log", id->log_path, "the log (CSV: t, q, u [, qdot]; see docs/identification.md)")
       ->required();
   identify_cmd->add_option("--model", id->options.model, "coulomb_viscous, stribeck, or lugre_static (= stribeck)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, FrictionModel>{
-                                              {"coulomb_viscous", FrictionModel::kCoulombViscous},
-                                              {"stribeck", FrictionModel::kStribeck},
-                                              {"lugre_static", FrictionModel::kStribeck}},
-                                          CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, FrictionModel>{{"coulomb_viscous", FrictionModel::kCoulombViscous},
+                                               {"stribeck", FrictionModel::kStribeck},
+                                               {"lugre_static", FrictionModel::kStribeck}},
+          CLI::ignore_case));
   identify_cmd->add_option("--out", id->out, "the identification file (JSON)")->capture_default_str();
   identify_cmd->add_option("--fit-csv", id->fit_csv_path, "the fit trace for the plot (default: <out>_fit.csv)");
   identify_cmd->add_option("--inertia", id->options.inertia, "J: the known value, or the start when fitted")
@@ -156,10 +155,10 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_flag("--gravity", id->options.fit_gravity, "fit a gravity term G sin q");
   identify_cmd->add_flag("--offset", id->options.fit_offset, "fit a constant offset c");
   identify_cmd->add_option("--loss", id->options.loss, "robust loss: none, huber, cauchy")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, RobustLoss>{{"none", RobustLoss::kNone},
-                                                                            {"huber", RobustLoss::kHuber},
-                                                                            {"cauchy", RobustLoss::kCauchy}},
-                                          CLI::ignore_case));
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, RobustLoss>{
+              {"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}},
+          CLI::ignore_case));
   identify_cmd->add_option("--k-sigma", id->options.k_sigma, "f+ margin in standard errors")->capture_default_str();
   identify_cmd->add_option("--velocity-range", id->options.velocity_range, "|qdot| range for f+ (0: the log's)")
       ->capture_default_str();
@@ -172,8 +171,7 @@ void add_identify_commands(CLI::App& app) {
       ->capture_default_str();
   identify_cmd->add_option("--stribeck-shape", id->options.stribeck_shape, "delta of the Stribeck law (fixed)")
       ->capture_default_str();
-  identify_cmd->add_flag("!--no-simulation-error", id->options.simulation_error,
-                         "stop after the equation-error fit");
+  identify_cmd->add_flag("!--no-simulation-error", id->options.simulation_error, "stop after the equation-error fit");
   identify_cmd->add_option("--position-scale", id->read.position_scale, "per joint, multiplies q (e.g. -1)");
   identify_cmd->add_option("--input-scale", id->read.input_scale, "per joint, multiplies u (e.g. -1)");
   identify_cmd->add_option("--threads", id->options.threads, "Ceres threads")->capture_default_str();
@@ -181,19 +179,22 @@ void add_identify_commands(CLI::App& app) {
 
   auto sim = std::make_shared<SimulateLogCommand>();
   CLI::App* sim_cmd = app.add_subcommand("simulate-log", "write the log of a simulated run of a scenario's plant");
-  sim_cmd->add_option("scenario", sim->scenario,
-                      "a scenario file (docs/scenario.md), or a built-in: pendulum (the paper's), stribeck_joint")
+  sim_cmd
+      ->add_option("scenario", sim->scenario,
+                   "a scenario file (docs/scenario.md), or a built-in: pendulum (the paper's), stribeck_joint")
       ->required();
   sim_cmd->add_option("--out", sim->out, "the log (CSV)")->capture_default_str();
   sim_cmd->add_option("--delta", sim->delta, "sampling interval [s] (replaces the scenario's)");
   sim_cmd->add_option("--duration", sim->duration, "[s] (replaces the scenario's)");
-  sim_cmd->add_option("--noise", sim->noise, "Gaussian position noise sigma [rad] (replaces measurement.noise; 0: none)");
+  sim_cmd->add_option("--noise", sim->noise,
+                      "Gaussian position noise sigma [rad] (replaces measurement.noise; 0: none)");
   sim_cmd->add_option("--quantization", sim->quantization,
                       "position quantum [rad] (replaces measurement.quantization; 0: none)");
   sim_cmd->add_option("--outliers", sim->options.outlier_fraction, "share of samples with a spike")
       ->capture_default_str();
   sim_cmd->add_option("--outlier-size", sim->options.outlier_size, "spike [rad]")->capture_default_str();
-  sim_cmd->add_option("--seed", sim->options.seed, "the sensor's seed (default: that of the scenario's first replicate)");
+  sim_cmd->add_option("--seed", sim->options.seed,
+                      "the sensor's seed (default: that of the scenario's first replicate)");
   sim_cmd->add_flag("--with-velocity", sim->options.with_velocity, "log the true velocity as qdot");
   sim_cmd->callback([sim] { run_simulate_log(*sim); });
 }

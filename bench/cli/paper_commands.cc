@@ -9,8 +9,8 @@
 
 #include "bench/cli/commands.h"
 #include "bench/experiments/paper_example.h"
-#include "bench/io/provenance.h"
 #include "bench/experiments/theorem2_sweep.h"
+#include "bench/io/provenance.h"
 #include "bench/io/trace_csv.h"
 
 namespace stobench {
@@ -25,10 +25,10 @@ void add_paper_options(CLI::App& app, PaperExampleConfig& c) {
   app.add_option("--f-plus", c.f_plus, "the bound f+ for the condition (5) check")->capture_default_str();
   app.add_option("--q", c.q, "the constant q in (0,1) of condition (5)")->capture_default_str();
   app.add_option("--observer-start", c.observer_start, "observer initial state: zero, or measured (x̂1(0) = y(0))")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, ObserverStart>{{"zero", ObserverStart::kZero},
-                                               {"measured", ObserverStart::kMeasuredPosition}},
-          CLI::ignore_case));
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, ObserverStart>{{"zero", ObserverStart::kZero},
+                                                                       {"measured", ObserverStart::kMeasuredPosition}},
+                                  CLI::ignore_case));
   app.add_option("--feedback", c.feedback, "what the controller is fed: true, or estimate")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, ControllerFeedback>{{"true", ControllerFeedback::kTrueState},
@@ -56,8 +56,8 @@ void print_paper_summary(const PaperExampleSummary& s) {
   std::printf("super-twisting observer on the paper's pendulum\n");
   std::printf("  velocity error e2: converged (|e2| <= %g) at %s, peak %.4g rad/s, max after %.4g rad/s\n",
               s.velocity.band, time_or_never(s.velocity).c_str(), s.velocity.peak, s.velocity.max_after_convergence);
-  std::printf("  position error e1: converged (|e1| <= %g) at %s, peak %.4g rad, max after %.4g rad\n",
-              s.position.band, time_or_never(s.position).c_str(), s.position.peak, s.position.max_after_convergence);
+  std::printf("  position error e1: converged (|e1| <= %g) at %s, peak %.4g rad, max after %.4g rad\n", s.position.band,
+              time_or_never(s.position).c_str(), s.position.peak, s.position.max_after_convergence);
   std::printf("  max |e1|, |e2| in the accuracy window: %.3g rad, %.3g rad/s\n", s.max_position_error_in_window,
               s.max_velocity_error_in_window);
   std::printf("  condition (5): %s (lambda_min %.4g, margin %+.3f); max friction term over the run %.3g\n",
@@ -78,8 +78,8 @@ void print_comparison(const std::vector<EstimatorSummary>& rows) {
   if (rows.empty()) return;
   std::printf("\nestimators side by side on the same samples (position band %g rad, velocity band %g rad/s)\n",
               rows.front().position.band, rows.front().velocity.band);
-  std::printf("  %-15s | %9s %10s %10s %10s | %9s %10s %10s %10s\n", "estimator", "e1 conv s", "peak",
-              "rms after", "max after", "e2 conv s", "peak", "rms after", "max after");
+  std::printf("  %-15s | %9s %10s %10s %10s | %9s %10s %10s %10s\n", "estimator", "e1 conv s", "peak", "rms after",
+              "max after", "e2 conv s", "peak", "rms after", "max after");
   for (const EstimatorSummary& r : rows) {
     std::printf("  %-15s | %9s %10.3g %10.3g %10.3g | %9s %10.3g %10.3g %10.3g\n", r.name.c_str(),
                 seconds_or_never(r.position).c_str(), r.position.peak, r.position.rms_after_convergence,
@@ -100,8 +100,7 @@ void run_paper(const PaperExampleConfig& config, const std::string& out_dir, int
   const std::filesystem::path dir(out_dir);
   write_file_atomically((dir / "summary.json").string(),
                         document("paper_example", config.describe(), results).dump(2) + "\n");
-  write_file_atomically((dir / "trace.csv").string(),
-                        trace_csv<1>(run.t, run.truth, run.estimate, trace_stride));
+  write_file_atomically((dir / "trace.csv").string(), trace_csv<1>(run.t, run.truth, run.estimate, trace_stride));
   std::printf("  wrote %s and %s\n", (dir / "summary.json").c_str(), (dir / "trace.csv").c_str());
 }
 
@@ -145,12 +144,15 @@ void add_paper_commands(CLI::App& app) {
   paper->add_option("--trace-stride", paper_options->trace_stride, "write every k-th sample to trace.csv")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  paper->add_option("--estimators", paper_options->estimators,
-                    "comma-separated estimators to compare, or all: " + [] {
-                      std::string names;
-                      for (std::string_view n : estimator_names()) names += (names.empty() ? "" : ",") + std::string(n);
-                      return names;
-                    }())
+  paper
+      ->add_option(
+          "--estimators", paper_options->estimators,
+          "comma-separated estimators to compare, or all: " +
+              [] {
+                std::string names;
+                for (std::string_view n : estimator_names()) names += (names.empty() ? "" : ",") + std::string(n);
+                return names;
+              }())
       ->capture_default_str();
   paper->callback([paper_options] {
     paper_options->config.estimators = parse_estimator_list(paper_options->estimators);
@@ -162,8 +164,8 @@ void add_paper_commands(CLI::App& app) {
   add_paper_options(*theorem2, sweep_options->config);
   theorem2->add_option("--deltas", sweep_options->deltas, "sampling intervals [s]")->capture_default_str();
   theorem2->add_option("--out", sweep_options->out, "output directory")->capture_default_str();
-  theorem2->callback([sweep_options] { run_theorem2(sweep_options->config, sweep_options->deltas, sweep_options->out); });
+  theorem2->callback(
+      [sweep_options] { run_theorem2(sweep_options->config, sweep_options->deltas, sweep_options->out); });
 }
 
 }  // namespace stobench
-

@@ -28,7 +28,7 @@ struct StickSlipConfig {
   RigLaw law = RigLaw::kCoulomb;
   double mass = 1.0;
   double stiffness = 2.0;
-  double drive_velocity = 0.1;  ///< slow enough that LuGre's σ2 damping does not quench the cycle
+  double drive_velocity = 0.1;   ///< slow enough that LuGre's σ2 damping does not quench the cycle
   double coulomb = 1.0;          ///< Fc (for LuGre: its Coulomb level)
   double static_friction = 1.5;  ///< Fs (for LuGre: its static level)
   double delta = 1e-4;
@@ -87,9 +87,8 @@ void run_rig(const Rig& rig, const StickSlipConfig& c, const std::string& out_di
       {"slip_duration",
        (2.0 * std::numbers::pi - 2.0 * std::atan(omega * drop / (c.stiffness * c.drive_velocity))) / omega}};
   const double stuck_threshold = c.law == RigLaw::kCoulomb ? 0.0 : 1e-3 * std::abs(c.drive_velocity);
-  const nlohmann::json results = {{"plant", rig.describe()},
-                                  {"measured", measured_phases(run, stuck_threshold)},
-                                  {"analytic_coulomb", analytic}};
+  const nlohmann::json results = {
+      {"plant", rig.describe()}, {"measured", measured_phases(run, stuck_threshold)}, {"analytic_coulomb", analytic}};
   const std::filesystem::path dir(out_dir);
   std::filesystem::create_directories(dir);
   write_file_atomically((dir / "trace.csv").string(), csv.str());
@@ -117,11 +116,10 @@ void run_stick_slip(const StickSlipConfig& c, const std::string& out_dir) {
     LuGreFriction law;
     law.steady_state.coulomb = c.coulomb;
     law.steady_state.static_friction = c.static_friction;
-    run_rig(BasicStickSlipRig<LuGreFriction>{.mass = c.mass,
-                                             .stiffness = c.stiffness,
-                                             .drive_velocity = c.drive_velocity,
-                                             .joint_friction = law},
-            c, out_dir);
+    run_rig(
+        BasicStickSlipRig<LuGreFriction>{
+            .mass = c.mass, .stiffness = c.stiffness, .drive_velocity = c.drive_velocity, .joint_friction = law},
+        c, out_dir);
   }
 }
 

@@ -8,15 +8,15 @@
 #include <memory>
 
 #include "bench/cli/commands.h"
-#include "bench/registry/estimator_set.h"
-#include "bench/tuning/gain_tuner.h"
 #include "bench/identification/identification_source.h"
-#include "bench/registry/plant_registry.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/registry/plant_registry.h"
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
+#include "bench/tuning/gain_tuner.h"
 
 namespace stobench {
 namespace {
@@ -31,7 +31,7 @@ struct RunOptions {
   int threads = 0;
   std::string shard = "0/1";
   bool quiet = false;
-  std::vector<std::string> gains;  ///< tuned-gains files, applied in order
+  std::vector<std::string> gains;            ///< tuned-gains files, applied in order
   std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
 };
 
@@ -80,25 +80,34 @@ void print_catalogue(const char* title, const std::vector<std::pair<std::string,
 void add_run_commands(CLI::App& app) {
   auto run_options = std::make_shared<RunOptions>();
   CLI::App* run_cmd = app.add_subcommand("run", "run a study described by a scenario file (docs/scenario.md)");
-  run_cmd->add_option("scenario", run_options->scenario, "the scenario JSON file")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--out", run_options->out, "output directory; the study goes to OUT/NAME")->capture_default_str();
-  run_cmd->add_option("--threads", run_options->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  run_cmd->add_option("--shard", run_options->shard, "run shard i of N (0 <= i < N), e.g. for a Slurm job array")->capture_default_str();
-  run_cmd->add_flag("--quiet", run_options->quiet, "no progress bar");
-  run_cmd->add_option("--gains", run_options->gains,
-                      "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
-                      "with its label")
+  run_cmd->add_option("scenario", run_options->scenario, "the scenario JSON file")
+      ->required()
       ->check(CLI::ExistingFile);
-  run_cmd->add_option("--identification", run_options->identifications,
-                      "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
-                      "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
-                      "`stobench identify` (docs/identification.md)");
+  run_cmd->add_option("--out", run_options->out, "output directory; the study goes to OUT/NAME")->capture_default_str();
+  run_cmd->add_option("--threads", run_options->threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  run_cmd->add_option("--shard", run_options->shard, "run shard i of N (0 <= i < N), e.g. for a Slurm job array")
+      ->capture_default_str();
+  run_cmd->add_flag("--quiet", run_options->quiet, "no progress bar");
+  run_cmd
+      ->add_option("--gains", run_options->gains,
+                   "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
+                   "with its label")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option(
+      "--identification", run_options->identifications,
+      "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
+      "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
+      "`stobench identify` (docs/identification.md)");
   run_cmd->callback([run_options] { run(*run_options); });
 
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
   CLI::App* merge = app.add_subcommand("merge", "join the shard directories of one study into its results table");
-  merge->add_option("shards", *merge_dirs, "the OUT/NAME directories of the shards")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("shards", *merge_dirs, "the OUT/NAME directories of the shards")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   merge->add_option("--out", *merge_out, "the table file to write")->required();
   merge->callback([merge_dirs, merge_out] {
     merge_studies(*merge_dirs, *merge_out);

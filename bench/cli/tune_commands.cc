@@ -11,15 +11,15 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
-#include "bench/tuning/gain_tuner.h"
 #include "bench/io/provenance.h"
+#include "bench/tuning/gain_tuner.h"
 
 namespace stobench {
 namespace {
 
 struct TuneCommand {
   std::string scenario;
-  std::vector<std::string> labels;    ///< tuned one after the other, each with options
+  std::vector<std::string> labels;  ///< tuned one after the other, each with options
   TuneOptions options;
   std::optional<std::uint64_t> seed;  ///< default: the scenario's seeds.base
   std::string out;                    ///< the file, for one label
@@ -47,7 +47,8 @@ void run_tune(TuneCommand& c) {
   // Every label is checked before the first search, which may take minutes.
   for (std::size_t i = 0; i < c.labels.size(); ++i) {
     estimator_index(scenario, c.labels[i]);
-    if (std::find(c.labels.begin(), c.labels.begin() + static_cast<long>(i), c.labels[i]) != c.labels.begin() + static_cast<long>(i)) {
+    if (std::find(c.labels.begin(), c.labels.begin() + static_cast<long>(i), c.labels[i]) !=
+        c.labels.begin() + static_cast<long>(i)) {
       throw std::invalid_argument("--estimator names \"" + c.labels[i] + "\" twice");
     }
   }
@@ -106,7 +107,9 @@ void add_tune_commands(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--x-tolerance", o.search.x_tolerance, "convergence: simplex size in log(parameter)")
       ->capture_default_str();
-  cmd->add_option("--threads", o.threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--out", c->out, "the tuned-gains file, for one estimator (default: NAME.LABEL.gains.json)");
   cmd->add_option("--out-dir", c->out_dir, "write DIR/LABEL.gains.json for each estimator");
   cmd->callback([c] { run_tune(*c); });

@@ -68,8 +68,7 @@ FrictionEstimateError friction_estimate_error(const PaperExampleConfig& config, 
   return error;
 }
 
-DiscretizationStudy run_discretization_study(const PaperExampleConfig& base,
-                                             const std::vector<Discretization>& schemes,
+DiscretizationStudy run_discretization_study(const PaperExampleConfig& base, const std::vector<Discretization>& schemes,
                                              const std::vector<double>& deltas, double timing_seconds) {
   require(!schemes.empty(), "the discretization study needs at least one discretization");
   require(deltas.size() >= 2, "the discretization study needs at least two sampling intervals");

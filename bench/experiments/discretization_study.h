@@ -31,12 +31,12 @@ FrictionEstimateError friction_estimate_error(const PaperExampleConfig& config, 
 struct DiscretizationPoint {
   Discretization discretization = Discretization::kExplicitEuler;
   double delta = 0.0;
-  double max_position_error = 0.0;  ///< max |e1| over the accuracy window [rad]
-  double max_velocity_error = 0.0;  ///< max |e2| over the accuracy window [rad/s]
-  double estimate_variation = 0.0;  ///< total variation of x̂2 over the window
-  double truth_variation = 0.0;     ///< total variation of θ̇ over the window
-  double chattering_ratio = 0.0;    ///< estimate_variation / truth_variation
-  FrictionEstimateError friction;   ///< with settle_time = 5 τ
+  double max_position_error = 0.0;    ///< max |e1| over the accuracy window [rad]
+  double max_velocity_error = 0.0;    ///< max |e2| over the accuracy window [rad/s]
+  double estimate_variation = 0.0;    ///< total variation of x̂2 over the window
+  double truth_variation = 0.0;       ///< total variation of θ̇ over the window
+  double chattering_ratio = 0.0;      ///< estimate_variation / truth_variation
+  FrictionEstimateError friction;     ///< with settle_time = 5 τ
   std::optional<double> ns_per_step;  ///< wall-clock cost of one step; none when not timed
 };
 
@@ -56,8 +56,7 @@ struct DiscretizationStudy {
 /// The paper's example (base, its discretization ignored) for every scheme and δ (at least two
 /// δ, all > 0). Each step is timed over repeated runs of at least timing_seconds of wall clock
 /// when timing_seconds > 0.
-DiscretizationStudy run_discretization_study(const PaperExampleConfig& base,
-                                             const std::vector<Discretization>& schemes,
+DiscretizationStudy run_discretization_study(const PaperExampleConfig& base, const std::vector<Discretization>& schemes,
                                              const std::vector<double>& deltas, double timing_seconds);
 
 nlohmann::json to_json(const DiscretizationStudy& study);

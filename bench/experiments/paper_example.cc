@@ -76,8 +76,8 @@ void PaperExampleConfig::validate() const {
   require_positive(alpha, "paper_example.alpha");
   require_positive(lambda, "paper_example.lambda");
   require_non_negative(f_plus, "paper_example.f_plus");
-  require(std::isfinite(q) && q > 0.0 && q < 1.0, "paper_example.q must lie strictly between 0 and 1, got " +
-                                                      describe_value(q));
+  require(std::isfinite(q) && q > 0.0 && q < 1.0,
+          "paper_example.q must lie strictly between 0 and 1, got " + describe_value(q));
   require_positive(injection_time_constant, "paper_example.injection_time_constant");
   require_positive(position_band, "paper_example.position_band");
   require_positive(velocity_band, "paper_example.velocity_band");
@@ -85,8 +85,9 @@ void PaperExampleConfig::validate() const {
     require(std::find(estimator_names().begin(), estimator_names().end(), name) != estimator_names().end(),
             "paper_example.estimators: unknown estimator \"" + name + "\"");
   }
-  require(std::isfinite(accuracy_window_start) && accuracy_window_start >= 0.0 && accuracy_window_start < duration,
-          "paper_example.accuracy_window_start must lie in [0, duration), got " + describe_value(accuracy_window_start));
+  require(
+      std::isfinite(accuracy_window_start) && accuracy_window_start >= 0.0 && accuracy_window_start < duration,
+      "paper_example.accuracy_window_start must lie in [0, duration), got " + describe_value(accuracy_window_start));
 }
 
 nlohmann::json PaperExampleConfig::describe() const {
@@ -94,13 +95,14 @@ nlohmann::json PaperExampleConfig::describe() const {
           {"controller", TwistingController<1>{}.describe()},
           {"controller_feedback", to_string(feedback)},
           {"initial_state", {{"q", std::numbers::pi / 4.0}, {"qdot", 0.0}}},
-          {"observer", {{"name", "super_twisting"},
-                        {"alpha", alpha},
-                        {"lambda", lambda},
-                        {"start", to_string(observer_start)},
-                        {"discretization", discretization_name(discretization)},
-                        {"injection_time_constant", injection_time_constant},
-                        {"model", paper_observer_model().describe()}}},
+          {"observer",
+           {{"name", "super_twisting"},
+            {"alpha", alpha},
+            {"lambda", lambda},
+            {"start", to_string(observer_start)},
+            {"discretization", discretization_name(discretization)},
+            {"injection_time_constant", injection_time_constant},
+            {"model", paper_observer_model().describe()}}},
           {"sampling", SamplingOptions{delta, duration, truth}.describe()},
           {"f_plus", f_plus},
           {"q", q},
@@ -114,9 +116,9 @@ nlohmann::json PaperExampleConfig::describe() const {
 }
 
 PaperObserver make_paper_observer(const PaperExampleConfig& config) {
-  return PaperObserver(paper_observer_model(), {Vec<1>(config.alpha), Vec<1>(config.lambda)}, config.delta,
-                       {.discretization = config.discretization,
-                        .injection_time_constant = config.injection_time_constant});
+  return PaperObserver(
+      paper_observer_model(), {Vec<1>(config.alpha), Vec<1>(config.lambda)}, config.delta,
+      {.discretization = config.discretization, .injection_time_constant = config.injection_time_constant});
 }
 
 PaperExampleRun run_paper_example(const PaperExampleConfig& config) {
@@ -156,7 +158,8 @@ PaperExampleSummary summarize(const PaperExampleConfig& config, const PaperExamp
   const Pendulum plant = Pendulum::paper();
   PaperExampleSummary s;
   for (const Estimate<1>& x : run.truth) {
-    s.max_friction_term = std::max(s.max_friction_term, std::abs(plant.joint_friction.force(x.qdot[0])) / plant.inertia);
+    s.max_friction_term =
+        std::max(s.max_friction_term, std::abs(plant.joint_friction.force(x.qdot[0])) / plant.inertia);
   }
   const EstimatorSummary errors = error_summary(config, run, run.estimate);
   s.position = errors.position;

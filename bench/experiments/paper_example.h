@@ -19,9 +19,9 @@
 #include "bench/registry/estimator_set.h"
 #include "estimators/gain_design.h"
 #include "estimators/super_twisting_observer.h"
+#include "estimators/tuning_rules.h"
 #include "plants/controller_feedback.h"
 #include "plants/nominal_model.h"
-#include "estimators/tuning_rules.h"
 #include "plants/pendulum.h"
 #include "plants/sampled_run.h"
 
@@ -30,18 +30,18 @@ namespace stobench {
 enum class ObserverStart { kZero, kMeasuredPosition };
 
 struct PaperExampleConfig {
-  double delta = 1e-5;     ///< sampling interval δ [s]
-  double duration = 1.5;   ///< [s]
-  double alpha = 20.0;     ///< observer gain α
-  double lambda = 17.0;    ///< observer gain λ
-  double f_plus = 17.0;    ///< the paper's bound on |−(Vs/J) x2 − (Ps/J) sign x2|
-  double q = 0.1;          ///< the constant q of condition (5) for the gain check
+  double delta = 1e-5;    ///< sampling interval δ [s]
+  double duration = 1.5;  ///< [s]
+  double alpha = 20.0;    ///< observer gain α
+  double lambda = 17.0;   ///< observer gain λ
+  double f_plus = 17.0;   ///< the paper's bound on |−(Vs/J) x2 − (Ps/J) sign x2|
+  double q = 0.1;         ///< the constant q of condition (5) for the gain check
   ObserverStart observer_start = ObserverStart::kZero;
   ControllerFeedback feedback = ControllerFeedback::kTrueState;
   Discretization discretization = Discretization::kExplicitEuler;  ///< the observer's discrete form
-  double injection_time_constant = 0.01;  ///< τ of the equivalent injection's filter [s]
-  double position_band = 1e-6;  ///< convergence band for |e1| [rad]
-  double velocity_band = 5e-3;  ///< convergence band for |e2| [rad/s]
+  double injection_time_constant = 0.01;                           ///< τ of the equivalent injection's filter [s]
+  double position_band = 1e-6;                                     ///< convergence band for |e1| [rad]
+  double velocity_band = 5e-3;                                     ///< convergence band for |e2| [rad/s]
   double accuracy_window_start = 0.5;  ///< max errors "after convergence" are taken over [this, duration]
   TruthIntegratorOptions truth{};
   /// The estimators compared side by side on the same samples (super_twisting with α, λ above;
@@ -66,8 +66,8 @@ using PaperObserver = SuperTwistingObserver<PlantNominalModel<Pendulum>>;
 PaperObserver make_paper_observer(const PaperExampleConfig& config);
 
 struct PaperExampleSummary {
-  ErrorMetrics position;        ///< e1 = θ − x̂1
-  ErrorMetrics velocity;        ///< e2 = θ̇ − x̂2
+  ErrorMetrics position;                      ///< e1 = θ − x̂1
+  ErrorMetrics velocity;                      ///< e2 = θ̇ − x̂2
   double max_position_error_in_window = 0.0;  ///< max |e1| over [accuracy_window_start, duration]
   double max_velocity_error_in_window = 0.0;  ///< max |e2| over the same window
   double max_friction_term = 0.0;  ///< max over the run of |(Vs/J) θ̇ + (Ps/J) sign θ̇|: what f+ must bound

@@ -11,8 +11,8 @@ LogLogFit fit_loglog(const std::vector<double>& x, const std::vector<double>& y)
   require(x.size() == y.size() && x.size() >= 2, "log-log fit needs at least two (x, y) pairs");
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    require(x[i] > 0 && y[i] > 0, "log-log fit needs positive values, got (" + describe_value(x[i]) + ", " +
-                                      describe_value(y[i]) + ")");
+    require(x[i] > 0 && y[i] > 0,
+            "log-log fit needs positive values, got (" + describe_value(x[i]) + ", " + describe_value(y[i]) + ")");
     const double lx = std::log(x[i]), ly = std::log(y[i]);
     sx += lx;
     sy += ly;

@@ -2,10 +2,10 @@
 
 #include <sstream>
 
-#include "bench/study/case_spec.h"
 #include "bench/io/json_reader.h"
-#include "bench/registry/plant_registry.h"
 #include "bench/io/provenance.h"
+#include "bench/registry/plant_registry.h"
+#include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
 #include "estimators/parameter_checks.h"
 #include "plants/random.h"
@@ -42,7 +42,8 @@ std::vector<std::string> built_in_log_scenario_names() { return {"pendulum", "st
 std::optional<nlohmann::json> built_in_log_scenario(const std::string& name) {
   if (name == "pendulum") {
     // Fc / J = 0.25 / 0.05.
-    return example_scenario("pendulum_log", "The paper's pendulum (Section 4) driven open loop by a Schroeder multisine",
+    return example_scenario("pendulum_log",
+                            "The paper's pendulum (Section 4) driven open loop by a Schroeder multisine",
                             {{"type", "pendulum"}}, 5.0);
   }
   if (name == "stribeck_joint") {
@@ -64,16 +65,19 @@ std::optional<nlohmann::json> built_in_log_scenario(const std::string& name) {
   return std::nullopt;
 }
 
-SimulatedLog simulate_log(const nlohmann::json& document, const std::string& source, const SimulatedLogOptions& options) {
+SimulatedLog simulate_log(const nlohmann::json& document, const std::string& source,
+                          const SimulatedLogOptions& options) {
   const Scenario scenario = parse_scenario(document, source);
   if (scenario.grid.size() > 1) {
     throw JsonInputError(source + ": $.sweep", "a log is one run; this scenario sweeps " +
-                                                   std::to_string(scenario.grid.size()) + " grid points (remove the sweep)");
+                                                   std::to_string(scenario.grid.size()) +
+                                                   " grid points (remove the sweep)");
   }
   const CaseSpec c = parse_case(scenario.grid.front().scenario, source + ": $");
   if (c.feedback == ControllerFeedback::kEstimate) {
-    throw JsonInputError(c.controller_path + ".feedback",
-                         "simulate-log feeds the controller the true state; give \"true_state\" (or an open-loop input)");
+    throw JsonInputError(
+        c.controller_path + ".feedback",
+        "simulate-log feeds the controller the true state; give \"true_state\" (or an open-loop input)");
   }
   const std::uint64_t seed = options.seed.value_or(replicate_seed(scenario.base_seed, 0));
   SamplingOptions sampling = c.sampling;

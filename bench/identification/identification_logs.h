@@ -42,7 +42,8 @@ std::optional<nlohmann::json> built_in_log_scenario(const std::string& name);
 /// Simulates one case of the scenario document (errors are JsonInputErrors naming source and the
 /// JSON path; a sweep, or a controller fed the estimate, is refused: a log is one run of the
 /// true closed loop).
-SimulatedLog simulate_log(const nlohmann::json& scenario, const std::string& source, const SimulatedLogOptions& options);
+SimulatedLog simulate_log(const nlohmann::json& scenario, const std::string& source,
+                          const SimulatedLogOptions& options);
 
 /// The log as CSV (identification/log_csv.h), with its header as '#' comment lines the reader skips.
 std::string simulated_log_csv(const SimulatedLog& log);

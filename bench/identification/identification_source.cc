@@ -138,7 +138,8 @@ nlohmann::json apply_to_observer(nlohmann::json& estimator, const std::string& e
   model["viscous_friction"] = m.nominal_viscous;
   model["dry_friction"] = false;
   mismatch["friction"] = per_joint(m, [&](std::size_t j) {
-    return nlohmann::json{{"law", "coulomb_viscous"}, {"coulomb", m.joints[j].coulomb}, {"viscous", m.joints[j].viscous}};
+    return nlohmann::json{
+        {"law", "coulomb_viscous"}, {"coulomb", m.joints[j].coulomb}, {"viscous", m.joints[j].viscous}};
   });
   const bool inertia = m.joints.size() == 1 && m.joints.front().inertia_fitted;
   if (inertia) {
@@ -195,7 +196,8 @@ IdentificationUse parse_identification_use(const std::string& text) {
       throw std::invalid_argument("--identification " + text + ": empty label; expected FILE[=LABEL[:RULE]]");
     }
   }
-  if (use.file.empty()) throw std::invalid_argument("--identification " + text + ": no file; expected FILE[=LABEL[:RULE]]");
+  if (use.file.empty())
+    throw std::invalid_argument("--identification " + text + ": no file; expected FILE[=LABEL[:RULE]]");
   return use;
 }
 
@@ -207,11 +209,12 @@ nlohmann::json apply_identification(nlohmann::json scenario, const std::string& 
   const int dim = visit_plant(scenario["plant"], root + ".plant",
                               [](const auto& plant) { return std::decay_t<decltype(plant)>::kDim; });
   if (static_cast<int>(m.joints.size()) != dim) {
-    throw JsonInputError(m.source + ".results.joints",
-                         std::to_string(m.joints.size()) + " joint(s) identified, but the plant of " + scenario_source +
-                             " has " + std::to_string(dim));
+    throw JsonInputError(m.source + ".results.joints", std::to_string(m.joints.size()) +
+                                                           " joint(s) identified, but the plant of " + scenario_source +
+                                                           " has " + std::to_string(dim));
   }
-  nlohmann::json* list = scenario.contains("estimators") && scenario["estimators"].is_array() ? &scenario["estimators"] : nullptr;
+  nlohmann::json* list =
+      scenario.contains("estimators") && scenario["estimators"].is_array() ? &scenario["estimators"] : nullptr;
   if (!list) throw JsonInputError(root + ".estimators", "expected an array of estimators");
   std::vector<std::string> labels;
   nlohmann::json records = nlohmann::json::array();
@@ -248,7 +251,8 @@ nlohmann::json apply_identification(nlohmann::json scenario, const std::string& 
   }
   nlohmann::json& applied = scenario["identification"];
   if (applied.is_null()) applied = nlohmann::json::array();
-  if (!applied.is_array()) throw JsonInputError(root + ".identification", "expected an array (the record of run --identification)");
+  if (!applied.is_array())
+    throw JsonInputError(root + ".identification", "expected an array (the record of run --identification)");
   for (nlohmann::json& r : records) applied.push_back(std::move(r));
   return scenario;
 }

@@ -156,11 +156,14 @@ std::vector<double> JsonObjectReader::numbers(const std::string& key, std::size_
     throw JsonInputError(child_path(key), "expected " + what + ", got " + std::to_string(v.size()) + " elements");
   }
   std::vector<double> out;
-  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(read_number(v[i], child_path(key) + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.push_back(read_number(v[i], child_path(key) + "[" + std::to_string(i) + "]"));
   return out;
 }
 
-JsonObjectReader JsonObjectReader::object(const std::string& key) { return JsonObjectReader(required(key), child_path(key)); }
+JsonObjectReader JsonObjectReader::object(const std::string& key) {
+  return JsonObjectReader(required(key), child_path(key));
+}
 
 void JsonObjectReader::finish() const {
   std::vector<std::string> known(read_.begin(), read_.end());

@@ -34,8 +34,8 @@ void ProgressBar::draw(bool final) {
   const int filled = static_cast<int>(fraction * kWidth);
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r%s [%s] %ld/%ld  %.0fs elapsed, ETA %.0fs ", label_.c_str(), bar.c_str(), done_, total_, elapsed,
-               eta);
+  std::fprintf(stderr, "\r%s [%s] %ld/%ld  %.0fs elapsed, ETA %.0fs ", label_.c_str(), bar.c_str(), done_, total_,
+               elapsed, eta);
   if (final) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }

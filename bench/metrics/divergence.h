@@ -21,7 +21,8 @@ inline constexpr double kDivergenceFactor = 1e6;
 template <int N>
 bool estimate_diverged(const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates) {
   double scale = 1.0;
-  for (const Estimate<N>& x : truth) scale = std::max({scale, 1.0 + x.q.cwiseAbs().maxCoeff(), 1.0 + x.qdot.cwiseAbs().maxCoeff()});
+  for (const Estimate<N>& x : truth)
+    scale = std::max({scale, 1.0 + x.q.cwiseAbs().maxCoeff(), 1.0 + x.qdot.cwiseAbs().maxCoeff()});
   const double limit = kDivergenceFactor * scale;
   // NaN fails the comparison, ±Inf exceeds the limit.
   return !std::all_of(estimates.begin(), estimates.end(), [limit](const Estimate<N>& x) {

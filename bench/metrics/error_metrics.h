@@ -9,12 +9,12 @@
 namespace stobench {
 
 struct ErrorMetrics {
-  double band = 0.0;                        ///< the convergence band the metrics were computed for
-  double min_dwell = 0.0;                   ///< the time the error must then stay in the band
-  std::optional<double> convergence_time;   ///< first t after which |e| <= band to the end; none if never
-  double peak = 0.0;                        ///< max |e| over the whole run (peaking)
-  double max_after_convergence = 0.0;       ///< max |e| from convergence_time on (NaN if never converged)
-  double rms_after_convergence = 0.0;       ///< RMS of e from convergence_time on (NaN if never converged)
+  double band = 0.0;                       ///< the convergence band the metrics were computed for
+  double min_dwell = 0.0;                  ///< the time the error must then stay in the band
+  std::optional<double> convergence_time;  ///< first t after which |e| <= band to the end; none if never
+  double peak = 0.0;                       ///< max |e| over the whole run (peaking)
+  double max_after_convergence = 0.0;      ///< max |e| from convergence_time on (NaN if never converged)
+  double rms_after_convergence = 0.0;      ///< RMS of e from convergence_time on (NaN if never converged)
 };
 
 /// t and abs_error are the sample times and |e(t_k)|, of equal, non-zero length; band > 0.

@@ -40,7 +40,8 @@ nlohmann::json to_json(const Summary& s) {
   if (s.count == 0) {
     return {{"count", 0}, {"mean", nullptr}, {"std", nullptr}, {"median", nullptr}, {"q05", nullptr}, {"q95", nullptr}};
   }
-  return {{"count", s.count}, {"mean", s.mean}, {"std", s.std_dev}, {"median", s.median}, {"q05", s.q05}, {"q95", s.q95}};
+  return {{"count", s.count},   {"mean", s.mean}, {"std", s.std_dev},
+          {"median", s.median}, {"q05", s.q05},   {"q95", s.q95}};
 }
 
 }  // namespace stobench

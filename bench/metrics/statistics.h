@@ -11,7 +11,7 @@ struct Summary {
   double mean = 0.0;
   double std_dev = 0.0;  ///< sample standard deviation (n − 1); 0 for a single value
   double median = 0.0;
-  double q05 = 0.0;      ///< quantiles by linear interpolation between order statistics (type 7)
+  double q05 = 0.0;  ///< quantiles by linear interpolation between order statistics (type 7)
   double q95 = 0.0;
 };
 

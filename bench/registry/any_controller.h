@@ -31,8 +31,8 @@ class AnyController {
                                StepInput<kDim>, ChirpInput<kDim>, MultisineInput<kDim>>;
 
   template <class C>
-    requires(!std::is_same_v<std::decay_t<C>, AnyController>)
-  explicit AnyController(C controller) : controller_(std::move(controller)) {}
+  requires(!std::is_same_v<std::decay_t<C>, AnyController>) explicit AnyController(C controller)
+      : controller_(std::move(controller)) {}
 
   Vec<kDim> operator()(double t, const Vec<kDim>& q, const Vec<kDim>& qdot) const {
     return std::visit([&](const auto& c) { return c(t, q, qdot); }, controller_);

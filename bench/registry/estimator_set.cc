@@ -47,15 +47,17 @@ void require_known_estimator(std::string_view name, const std::string& path) {
 }
 
 std::vector<std::pair<std::string, std::string>> estimator_catalogue() {
-  return {{"super_twisting", "the paper's super-twisting observer, eq. (3)-(4); alpha, lambda, optional discretization "
-                             "(explicit_euler = form (9), semi_implicit, implicit) and injection_time_constant"},
-          {"luenberger", "Luenberger observer on the nominal model, poles matched exactly in discrete time; omega_n, zeta"},
-          {"high_gain", "Khalil's high-gain observer, bilinear discretization; a1, a2, epsilon"},
-          {"ekf", "extended Kalman filter on the nominal model (Joseph form, autodiff Jacobian)"},
-          {"ekf_friction", "EKF with the friction level as a random-walk state"},
-          {"kalman", "model-free constant-velocity Kalman filter, steady-state gain from the Riccati equation"},
-          {"kalman_ca", "model-free constant-acceleration Kalman filter"},
-          {"levant", "Levant's robust exact differentiator (Remark 2); lipschitz_bound, optional discretization"}};
+  return {
+      {"super_twisting",
+       "the paper's super-twisting observer, eq. (3)-(4); alpha, lambda, optional discretization "
+       "(explicit_euler = form (9), semi_implicit, implicit) and injection_time_constant"},
+      {"luenberger", "Luenberger observer on the nominal model, poles matched exactly in discrete time; omega_n, zeta"},
+      {"high_gain", "Khalil's high-gain observer, bilinear discretization; a1, a2, epsilon"},
+      {"ekf", "extended Kalman filter on the nominal model (Joseph form, autodiff Jacobian)"},
+      {"ekf_friction", "EKF with the friction level as a random-walk state"},
+      {"kalman", "model-free constant-velocity Kalman filter, steady-state gain from the Riccati equation"},
+      {"kalman_ca", "model-free constant-acceleration Kalman filter"},
+      {"levant", "Levant's robust exact differentiator (Remark 2); lipschitz_bound, optional discretization"}};
 }
 
 }  // namespace stobench

@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-#include "bench/registry/any_controller.h"
 #include "bench/io/json_reader.h"
+#include "bench/registry/any_controller.h"
 #include "plants/coulomb_viscous_friction.h"
 #include "plants/lugre_friction.h"
 #include "plants/mass_spring.h"
@@ -182,8 +182,9 @@ inline StickSlipRig with_model_inertia(StickSlipRig p, double j, const std::stri
   return p;
 }
 inline TwoLinkArm with_model_inertia(const TwoLinkArm&, double, const std::string& path) {
-  throw JsonInputError(path, "the two-link arm's mass matrix M(q) is not one number; give the inertia for a "
-                             "one-joint plant only");
+  throw JsonInputError(path,
+                       "the two-link arm's mass matrix M(q) is not one number; give the inertia for a "
+                       "one-joint plant only");
 }
 
 /// The estimator's nominal model of plant: its Coulomb twin, with the friction levels of
@@ -234,10 +235,12 @@ decltype(auto) visit_plant(const nlohmann::json& plant_json, const std::string& 
     const std::string name = friction_law_name(first, at, allowed);
     if (friction->is_array()) {
       for (std::size_t k = 1; k < friction->size(); ++k) {
-        const std::string other = friction_law_name((*friction)[k], friction_path + "[" + std::to_string(k) + "]", allowed);
+        const std::string other =
+            friction_law_name((*friction)[k], friction_path + "[" + std::to_string(k) + "]", allowed);
         if (other != name) {
-          throw JsonInputError(friction_path + "[" + std::to_string(k) + "].law",
-                               "every joint must have the same law (joint 0 has \"" + name + "\"), got \"" + other + "\"");
+          throw JsonInputError(
+              friction_path + "[" + std::to_string(k) + "].law",
+              "every joint must have the same law (joint 0 has \"" + name + "\"), got \"" + other + "\"");
         }
       }
     }
@@ -279,10 +282,14 @@ decltype(auto) visit_plant(const nlohmann::json& plant_json, const std::string& 
     });
   }
   const TwoLinkArm d{};
-  const double values[] = {r.positive_number("mass1", d.mass1),       r.positive_number("mass2", d.mass2),
-                           r.positive_number("length1", d.length1),   r.positive_number("length2", d.length2),
-                           r.non_negative_number("center1", d.center1), r.non_negative_number("center2", d.center2),
-                           r.positive_number("inertia1", d.inertia1), r.positive_number("inertia2", d.inertia2),
+  const double values[] = {r.positive_number("mass1", d.mass1),
+                           r.positive_number("mass2", d.mass2),
+                           r.positive_number("length1", d.length1),
+                           r.positive_number("length2", d.length2),
+                           r.non_negative_number("center1", d.center1),
+                           r.non_negative_number("center2", d.center2),
+                           r.positive_number("inertia1", d.inertia1),
+                           r.positive_number("inertia2", d.inertia2),
                            r.number("gravity", d.gravity)};
   // The arm's own per-joint Coulomb defaults; another law starts from its own defaults.
   return visit_law_type(law, d.joint_friction[0], [&](const auto& friction_default) -> decltype(auto) {

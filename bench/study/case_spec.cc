@@ -3,10 +3,10 @@
 #include <cmath>
 #include <set>
 
-#include "bench/study/cell_runner.h"
-#include "bench/registry/estimator_set.h"
 #include "bench/io/json_reader.h"
+#include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/study/cell_runner.h"
 #include "estimators/gain_design.h"
 #include "estimators/tuning_rules.h"
 
@@ -36,7 +36,7 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
     const std::string kind = sr.choice("kind", {"exact", "tanh", "rational"}, "exact");
     const double width = kind == "exact" ? 0.0 : sr.positive_number("width");
     sr.finish();
-    terms.dry_friction_sign = kind == "tanh" ? SignFunction::tanh(width)
+    terms.dry_friction_sign = kind == "tanh"       ? SignFunction::tanh(width)
                               : kind == "rational" ? SignFunction::rational(width)
                                                    : SignFunction::exact();
   }
@@ -46,7 +46,7 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
 
 /// The standard deviation of the measurement noise (uniform: b/√3; sinusoid: ε/√2, its RMS).
 double noise_std_of(const MeasurementNoise& n) {
-  const double random = n.kind == MeasurementNoise::Kind::kGaussian ? n.scale
+  const double random = n.kind == MeasurementNoise::Kind::kGaussian  ? n.scale
                         : n.kind == MeasurementNoise::Kind::kUniform ? n.scale / std::sqrt(3.0)
                                                                      : 0.0;
   return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude);
@@ -62,7 +62,8 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   const std::string rule = r.choice("rule", {"default", "condition5"}, "");
   if (rule == "condition5") {
     // The super-twisting gains of condition (5) from f+ and q (gain_design.h), α = 3 f+.
-    if (name != "super_twisting") throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
+    if (name != "super_twisting")
+      throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
     const double f_plus = r.positive_number("f_plus");
     const double q = r.number("q", 0.1);
     const double safety = r.number("lambda_safety", 1.1);
@@ -123,10 +124,11 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
     JsonObjectReader fr(*f, r.child_path("faults"));
     s.faults.probability = fr.number("probability");
     if (s.faults.probability < 0.0 || s.faults.probability > 1.0) {
-      throw JsonInputError(fr.child_path("probability"), "expected a probability in [0, 1], got " + describe_value(s.faults.probability));
+      throw JsonInputError(fr.child_path("probability"),
+                           "expected a probability in [0, 1], got " + describe_value(s.faults.probability));
     }
     const std::string kind = fr.choice("kind", {"nan", "inf", "spike"}, "nan");
-    s.faults.kind = kind == "nan" ? MeasurementFaults::Kind::kNaN
+    s.faults.kind = kind == "nan"   ? MeasurementFaults::Kind::kNaN
                     : kind == "inf" ? MeasurementFaults::Kind::kInf
                                     : MeasurementFaults::Kind::kSpike;
     if (s.faults.kind == MeasurementFaults::Kind::kSpike) {
@@ -189,7 +191,8 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   c.sampling.delta = sampling.positive_number("delta");
   c.sampling.duration = sampling.positive_number("duration");
   c.sampling.truth.max_substep = sampling.positive_number("truth_max_substep", c.sampling.truth.max_substep);
-  c.sampling.truth.min_substeps = static_cast<int>(sampling.integer("truth_min_substeps", c.sampling.truth.min_substeps, 1, 10000));
+  c.sampling.truth.min_substeps =
+      static_cast<int>(sampling.integer("truth_min_substeps", c.sampling.truth.min_substeps, 1, 10000));
   sampling.finish();
   if (const nlohmann::json* m = top.optional("measurement")) {
     c.sampling.sensor = read_sensor(*m, top.child_path("measurement"));
@@ -215,7 +218,8 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   const nlohmann::json& list = top.required("estimators");
   const std::string list_path = top.child_path("estimators");
   if (!list.is_array() || list.empty()) {
-    throw JsonInputError(list_path, "expected a non-empty array of estimators, e.g. [{\"name\": \"super_twisting\", ...}]");
+    throw JsonInputError(list_path,
+                         "expected a non-empty array of estimators, e.g. [{\"name\": \"super_twisting\", ...}]");
   }
   std::set<std::string> labels;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -243,7 +247,8 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
     spec.path = path;
     e.finish();
     if (!labels.insert(spec.label).second) {
-      throw JsonInputError(path + ".label", "duplicate label \"" + spec.label + "\"; give each estimator its own label");
+      throw JsonInputError(path + ".label",
+                           "duplicate label \"" + spec.label + "\"; give each estimator its own label");
     }
     c.estimators.push_back(std::move(spec));
   }

@@ -15,21 +15,21 @@
 namespace stobench {
 
 struct EstimatorSpec {
-  std::string name;         ///< a name of estimator_names()
-  std::string label;        ///< unique within the scenario; defaults to the name
-  nlohmann::json params;    ///< the estimator's parameters (a "rule" already resolved), read by make_estimator
-  NominalTerms model_terms; ///< which plant terms the estimator's model contains
-  ModelMismatch mismatch;   ///< the model's parameters off by a fraction
+  std::string name;                  ///< a name of estimator_names()
+  std::string label;                 ///< unique within the scenario; defaults to the name
+  nlohmann::json params;             ///< the estimator's parameters (a "rule" already resolved), read by make_estimator
+  NominalTerms model_terms;          ///< which plant terms the estimator's model contains
+  ModelMismatch mismatch;            ///< the model's parameters off by a fraction
   nlohmann::json mismatch_friction;  ///< the model's Coulomb-viscous levels (null: the plant's, plant_registry.h)
   std::string mismatch_friction_path;
   std::optional<double> mismatch_inertia;  ///< the model's inertia (null: the plant's, plant_registry.h)
   std::string mismatch_inertia_path;
   std::string initial_estimate = "zero";  ///< "zero" (the paper's choice) or "measured"
-  std::string path;         ///< its JSON path (the list element), for error messages
+  std::string path;                       ///< its JSON path (the list element), for error messages
 };
 
 struct CaseSpec {
-  nlohmann::json plant;       ///< read by visit_plant
+  nlohmann::json plant;  ///< read by visit_plant
   std::string plant_path;
   std::vector<double> q0, qdot0;
   std::string initial_state_path;
@@ -52,9 +52,9 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& path_pref
 template <int N>
 Estimate<N> initial_state(const CaseSpec& spec) {
   if (spec.q0.size() != N || spec.qdot0.size() != N) {
-    throw JsonInputError(spec.initial_state_path, "expected q and qdot of " + std::to_string(N) +
-                                                      " coordinates for this plant, got " + std::to_string(spec.q0.size()) +
-                                                      " and " + std::to_string(spec.qdot0.size()));
+    throw JsonInputError(spec.initial_state_path,
+                         "expected q and qdot of " + std::to_string(N) + " coordinates for this plant, got " +
+                             std::to_string(spec.q0.size()) + " and " + std::to_string(spec.qdot0.size()));
   }
   Estimate<N> x0;
   for (int j = 0; j < N; ++j) {

@@ -9,9 +9,9 @@
 #include <type_traits>
 #include <variant>
 
+#include "bench/io/json_reader.h"
 #include "bench/metrics/divergence.h"
 #include "bench/registry/estimator_set.h"
-#include "bench/io/json_reader.h"
 #include "bench/registry/plant_registry.h"
 #include "plants/nominal_model.h"
 
@@ -25,8 +25,12 @@ EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, 
   out.label = spec.label;
   out.diverged = true;
   for (auto [metrics, band] : {std::pair{&out.position, c.position_band}, std::pair{&out.velocity, c.velocity_band}}) {
-    *metrics = ErrorMetrics{.band = band, .min_dwell = c.min_dwell, .convergence_time = std::nullopt, .peak = kNaN,
-                            .max_after_convergence = kNaN, .rms_after_convergence = kNaN};
+    *metrics = ErrorMetrics{.band = band,
+                            .min_dwell = c.min_dwell,
+                            .convergence_time = std::nullopt,
+                            .peak = kNaN,
+                            .max_after_convergence = kNaN,
+                            .rms_after_convergence = kNaN};
   }
   out.chattering = kNaN;
   out.steps = static_cast<long>(steps);
@@ -125,7 +129,8 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
       // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
       // the samples simulate_sampled would give with this seed.
-      grid_run = truth_cache->get<SampledRun<N>>(grid_index, [&] { return simulate_sampled(plant, controller, x0, sampling); });
+      grid_run = truth_cache->get<SampledRun<N>>(grid_index,
+                                                 [&] { return simulate_sampled(plant, controller, x0, sampling); });
       Sensor<N> sensor(sampling.sensor);
       buffers.samples.resize(grid_run->samples.size());
       for (std::size_t k = 0; k < grid_run->samples.size(); ++k) {
@@ -139,7 +144,8 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
     }
   }
   for (const EstimatorSpec& spec : c.estimators) {
-    AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, model_of(plant, spec), sampling.delta, spec.path);
+    AnyEstimator<Model> estimator =
+        make_estimator(spec.name, spec.params, model_of(plant, spec), sampling.delta, spec.path);
     // An estimator that fails at run time (the implicit scheme's fixed point, say) stops the
     // study with its message, prefixed by its place in the scenario.
     try {
@@ -233,7 +239,8 @@ nlohmann::json to_json(const CellResult& cell) {
                           {"diverged", e.diverged},
                           {"ns_per_step", e.ns_per_step}});
   }
-  return {{"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
+  return {
+      {"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
 }
 
 CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {

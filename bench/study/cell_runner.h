@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/metrics/error_metrics.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_workspace.h"
-#include "bench/metrics/error_metrics.h"
 
 namespace stobench {
 

@@ -15,15 +15,17 @@ namespace {
 
 const CellResult& cell_at(const std::vector<const CellResult*>& index, const Scenario& s, int g, int r) {
   const CellResult* c = index[static_cast<std::size_t>(g) * s.seed_count + r];
-  if (!c) throw std::invalid_argument("the study is incomplete: cell (grid point " + std::to_string(g) + ", replicate " +
-                                      std::to_string(r) + ") is missing; run the missing shards, then merge again");
+  if (!c)
+    throw std::invalid_argument("the study is incomplete: cell (grid point " + std::to_string(g) + ", replicate " +
+                                std::to_string(r) + ") is missing; run the missing shards, then merge again");
   return *c;
 }
 
 std::vector<const CellResult*> index_cells(const Scenario& s, const std::vector<CellResult>& cells) {
   std::vector<const CellResult*> index(s.grid.size() * s.seed_count, nullptr);
   for (const CellResult& c : cells) {
-    if (c.grid_index < 0 || c.grid_index >= static_cast<int>(s.grid.size()) || c.replicate < 0 || c.replicate >= s.seed_count) {
+    if (c.grid_index < 0 || c.grid_index >= static_cast<int>(s.grid.size()) || c.replicate < 0 ||
+        c.replicate >= s.seed_count) {
       throw std::invalid_argument("a cell (grid point " + std::to_string(c.grid_index) + ", replicate " +
                                   std::to_string(c.replicate) + ") does not belong to study " + s.name);
     }
@@ -33,7 +35,8 @@ std::vector<const CellResult*> index_cells(const Scenario& s, const std::vector<
 }
 
 template <class Get>
-nlohmann::json summary_over(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e, Get get) {
+nlohmann::json summary_over(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e,
+                            Get get) {
   std::vector<double> values;
   for (int r = 0; r < s.seed_count; ++r) values.push_back(get(cell_at(index, s, g, r).estimators.at(e)));
   return to_json(summarize_values(values));
@@ -72,18 +75,19 @@ nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cell
         diverged += o.diverged;
       }
       // The metric summaries are over the runs that did not diverge (their metrics are NaN).
-      rows.push_back({{"grid_index", g},
-                      {"parameters", grid_parameters(s.grid[g])},
-                      {"estimator", s.estimator_labels[e]},
-                      {"runs", s.seed_count},
-                      {"converged_fraction", static_cast<double>(converged) / s.seed_count},
-                      {"diverged_runs", diverged},
-                      {"rejected_measurements", summary_over(s, index, g, e, [](const EstimatorOutcome& o) {
-                         return static_cast<double>(o.rejected_measurements);
-                       })},
-                      {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
-                      {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
-                      {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
+      rows.push_back(
+          {{"grid_index", g},
+           {"parameters", grid_parameters(s.grid[g])},
+           {"estimator", s.estimator_labels[e]},
+           {"runs", s.seed_count},
+           {"converged_fraction", static_cast<double>(converged) / s.seed_count},
+           {"diverged_runs", diverged},
+           {"rejected_measurements",
+            summary_over(s, index, g, e,
+                         [](const EstimatorOutcome& o) { return static_cast<double>(o.rejected_measurements); })},
+           {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
+           {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
+           {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
     }
   }
   return rows;
@@ -94,9 +98,10 @@ nlohmann::json table_timings(const Scenario& s, const std::vector<CellResult>& c
   nlohmann::json timings = nlohmann::json::array();
   for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
     for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
-      timings.push_back({{"grid_index", g},
-                         {"estimator", s.estimator_labels[e]},
-                         {"ns_per_step", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.ns_per_step; })}});
+      timings.push_back(
+          {{"grid_index", g},
+           {"estimator", s.estimator_labels[e]},
+           {"ns_per_step", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.ns_per_step; })}});
     }
   }
   return timings;
@@ -105,16 +110,20 @@ nlohmann::json table_timings(const Scenario& s, const std::vector<CellResult>& c
 nlohmann::json build_table(const Scenario& s, const std::vector<CellResult>& cells, const nlohmann::json& run_info) {
   nlohmann::json provenance = provenance_json();
   provenance["run"] = run_info;
-  provenance["library_versions"] = {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                                                  "." + std::to_string(EIGEN_MINOR_VERSION)},
-                                    {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                                                          std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                                                          std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
+  provenance["library_versions"] = {
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                    std::to_string(EIGEN_MINOR_VERSION)},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)}};
   return {{"schema", kTableSchema},
           {"study", s.name},
           {"provenance", provenance},
           {"scenario", s.source},
-          {"seeds", {{"base", s.base_seed}, {"count", s.seed_count}, {"rule", "replicate r uses SplitMix64(base + r), the same for every grid point"}}},
+          {"seeds",
+           {{"base", s.base_seed},
+            {"count", s.seed_count},
+            {"rule", "replicate r uses SplitMix64(base + r), the same for every grid point"}}},
           {"grid_size", s.grid.size()},
           {"rows", table_rows(s, cells)},
           {"timings", table_timings(s, cells)}};
@@ -148,7 +157,8 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
   JsonObjectReader r(table, source_name + ": $");
   const std::string schema = r.string("schema");
   if (schema != kTableSchema) {
-    throw JsonInputError(r.child_path("schema"), "expected \"" + std::string(kTableSchema) + "\", got \"" + schema + "\"");
+    throw JsonInputError(r.child_path("schema"),
+                         "expected \"" + std::string(kTableSchema) + "\", got \"" + schema + "\"");
   }
   r.string("study");
   JsonObjectReader seeds = r.object("seeds");
@@ -163,7 +173,8 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
     row.string("estimator");
     row.integer("runs", 1, 1, 1L << 40);
     const double fraction = row.number("converged_fraction");
-    if (fraction < 0 || fraction > 1) throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
+    if (fraction < 0 || fraction > 1)
+      throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
     row.integer("diverged_runs", 0, 0, 1L << 40);
     check_summary(row.required("rejected_measurements"), row.child_path("rejected_measurements"));
     check_error_summaries(row.required("velocity"), row.child_path("velocity"));
@@ -218,7 +229,8 @@ std::string table_markdown(const nlohmann::json& table) {
         for (const auto& [path, value] : row.at("parameters").items()) out << " " << path << " = " << value.dump();
         out << "\n\n";
       }
-      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | chattering |"
+      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | "
+             "chattering |"
           << (any_rejected ? " rejected |" : "") << "\n";
       out << "|---|---|---|---|---|---|---|---|---|---|" << (any_rejected ? "---|" : "") << "\n";
     }
@@ -237,9 +249,10 @@ std::string table_markdown(const nlohmann::json& table) {
     }
     out << "| " << row.at("estimator").get<std::string>() << " | " << converged << " | "
         << cell(v.at("convergence_time"), "median", "%.4g") << " | " << cell(v.at("peak"), "median", "%.3g") << " | "
-        << cell(v.at("rms_after_convergence"), "median", "%.3g") << " | " << cell(v.at("max_after_convergence"), "median", "%.3g")
-        << " | " << cell(p.at("peak"), "median", "%.3g") << " | " << cell(p.at("rms_after_convergence"), "median", "%.3g")
-        << " | " << cell(p.at("max_after_convergence"), "median", "%.3g") << " | "
+        << cell(v.at("rms_after_convergence"), "median", "%.3g") << " | "
+        << cell(v.at("max_after_convergence"), "median", "%.3g") << " | " << cell(p.at("peak"), "median", "%.3g")
+        << " | " << cell(p.at("rms_after_convergence"), "median", "%.3g") << " | "
+        << cell(p.at("max_after_convergence"), "median", "%.3g") << " | "
         << cell(row.at("chattering"), "median", "%.3g") << " |";
     if (any_rejected) out << " " << cell(row.at("rejected_measurements"), "median", "%.0f") << " |";
     out << "\n";

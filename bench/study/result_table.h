@@ -22,7 +22,8 @@ nlohmann::json table_rows(const Scenario& scenario, const std::vector<CellResult
 nlohmann::json table_timings(const Scenario& scenario, const std::vector<CellResult>& cells);
 
 /// The whole table document; run_info holds the start and end times, threads and shards.
-nlohmann::json build_table(const Scenario& scenario, const std::vector<CellResult>& cells, const nlohmann::json& run_info);
+nlohmann::json build_table(const Scenario& scenario, const std::vector<CellResult>& cells,
+                           const nlohmann::json& run_info);
 
 /// Parses and checks a table's text: everything table_markdown reads is there with its type
 /// (errors are std::invalid_argument naming source_name and the JSON path).

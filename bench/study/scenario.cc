@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "bench/study/case_spec.h"
 #include "bench/io/json_reader.h"
+#include "bench/study/case_spec.h"
 
 namespace stobench {
 namespace {
@@ -23,7 +23,8 @@ std::vector<double> read_axis_values(const nlohmann::json& spec, const std::stri
   if (spec.is_array()) {
     if (spec.empty()) throw JsonInputError(path, "empty sweep: give at least one value");
     std::vector<double> values;
-    for (std::size_t i = 0; i < spec.size(); ++i) values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < spec.size(); ++i)
+      values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
     return values;
   }
   JsonObjectReader r(spec, path);
@@ -39,8 +40,8 @@ std::vector<double> read_axis_values(const nlohmann::json& spec, const std::stri
   for (long i = 0; i < count; ++i) {
     const double s = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
     // The end points are exact, so a swept value reads as written.
-    values.push_back(i == 0           ? from
-                     : i == count - 1 ? to
+    values.push_back(i == 0             ? from
+                     : i == count - 1   ? to
                      : spacing == "log" ? from * std::pow(to / from, s)
                                         : from + s * (to - from));
   }
@@ -62,8 +63,8 @@ void numeric_paths(const nlohmann::json& j, const std::string& prefix, std::vect
 
 nlohmann::json::json_pointer sweep_path_pointer(const std::string& path, const std::string& where) {
   const auto bad = [&] {
-    return JsonInputError(where, "ill-formed sweep path \"" + path +
-                                     "\"; write it like sampling.delta or estimators[0].params.alpha");
+    return JsonInputError(
+        where, "ill-formed sweep path \"" + path + "\"; write it like sampling.delta or estimators[0].params.alpha");
   };
   std::string pointer;
   std::stringstream segments(path);
@@ -99,19 +100,22 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   JsonObjectReader top(document, root);
   const std::string schema = top.string("schema");
   if (schema != kScenarioSchema) {
-    throw JsonInputError(top.child_path("schema"), "expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema + "\"");
+    throw JsonInputError(top.child_path("schema"),
+                         "expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema + "\"");
   }
   Scenario s;
   s.source = document;
   s.name = top.string("name");
   if (s.name.empty() || s.name.find_first_of("/\\ \t\n") != std::string::npos) {
-    throw JsonInputError(top.child_path("name"), "expected a non-empty name without spaces or slashes (it names the output files)");
+    throw JsonInputError(top.child_path("name"),
+                         "expected a non-empty name without spaces or slashes (it names the output files)");
   }
   if (const nlohmann::json* seeds = top.optional("seeds")) {
     JsonObjectReader r(*seeds, top.child_path("seeds"));
     const nlohmann::json& base = r.required("base");
     if (!base.is_number_unsigned() && !(base.is_number_integer() && base.get<std::int64_t>() >= 0)) {
-      throw JsonInputError(r.child_path("base"), "expected a whole number >= 0 (a 64-bit seed), got " + json_snippet(base));
+      throw JsonInputError(r.child_path("base"),
+                           "expected a whole number >= 0 (a 64-bit seed), got " + json_snippet(base));
     }
     s.base_seed = base.get<std::uint64_t>();
     s.seed_count = static_cast<int>(r.integer("count", 1, 1, kMaxSeeds));
@@ -163,7 +167,8 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     s.grid.push_back(std::move(point));
   }
   // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
-  for (const EstimatorSpec& e : parse_case(s.grid.front().scenario, root).estimators) s.estimator_labels.push_back(e.label);
+  for (const EstimatorSpec& e : parse_case(s.grid.front().scenario, root).estimators)
+    s.estimator_labels.push_back(e.label);
   return s;
 }
 

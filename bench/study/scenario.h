@@ -36,8 +36,8 @@ struct GridPoint {
 
 struct Scenario {
   std::string name;
-  nlohmann::json source;         ///< the file as given
-  std::vector<GridPoint> grid;   ///< at least one point (no sweep: the scenario itself)
+  nlohmann::json source;        ///< the file as given
+  std::vector<GridPoint> grid;  ///< at least one point (no sweep: the scenario itself)
   std::uint64_t base_seed = 1;
   int seed_count = 1;
   std::vector<std::string> estimator_labels;

@@ -10,10 +10,10 @@
 #include <mutex>
 #include <thread>
 
-#include "bench/study/case_spec.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
+#include "bench/study/case_spec.h"
 #include "bench/study/result_table.h"
 
 namespace stobench {
@@ -107,8 +107,9 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   std::vector<CaseSpec> cases;
   for (const GridPoint& p : s.grid) cases.push_back(parse_case(p.scenario, s.name + ": $"));
 
-  const int threads = std::max(1, std::min<int>(options.threads > 0 ? options.threads : std::thread::hardware_concurrency(),
-                                                static_cast<int>(std::max<std::size_t>(tasks.size(), 1))));
+  const int threads =
+      std::max(1, std::min<int>(options.threads > 0 ? options.threads : std::thread::hardware_concurrency(),
+                                static_cast<int>(std::max<std::size_t>(tasks.size(), 1))));
   ProgressBar progress(s.name, static_cast<long>(tasks.size()), options.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<long> finished{0};
@@ -148,8 +149,11 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
 
   std::vector<CellResult> cells = read_cells(dir.string());
   if (static_cast<long>(cells.size()) == total) {
-    const nlohmann::json run_info = {{"started", started}, {"finished", utc_now()}, {"threads", threads},
-                                     {"shard", std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count)}};
+    const nlohmann::json run_info = {
+        {"started", started},
+        {"finished", utc_now()},
+        {"threads", threads},
+        {"shard", std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count)}};
     outcome.table_path = (dir / "table.json").string();
     write_file_atomically(outcome.table_path, build_table(s, cells, run_info).dump(2) + "\n");
   }
@@ -164,20 +168,24 @@ void merge_studies(const std::vector<std::string>& study_dirs, const std::string
   for (const std::string& d : study_dirs) {
     const std::string scenario_path = (fs::path(d) / "scenario.json").string();
     if (!fs::exists(scenario_path)) {
-      throw std::invalid_argument(d + ": not a study directory (no scenario.json); give the OUT/NAME directories of the shards");
+      throw std::invalid_argument(
+          d + ": not a study directory (no scenario.json); give the OUT/NAME directories of the shards");
     }
     const nlohmann::json this_source = read_json_file(scenario_path);
     if (source.is_null()) source = this_source;
-    if (this_source != source) throw std::invalid_argument(d + ": holds a different scenario than " + study_dirs.front());
+    if (this_source != source)
+      throw std::invalid_argument(d + ": holds a different scenario than " + study_dirs.front());
     for (CellResult& c : read_cells(d)) cells.push_back(std::move(c));
   }
   const Scenario s = parse_scenario(source, study_dirs.front() + "/scenario.json");
   std::sort(cells.begin(), cells.end(), [](const CellResult& a, const CellResult& b) {
     return std::tie(a.grid_index, a.replicate) < std::tie(b.grid_index, b.replicate);
   });
-  cells.erase(std::unique(cells.begin(), cells.end(), [](const CellResult& a, const CellResult& b) {
-                return a.grid_index == b.grid_index && a.replicate == b.replicate;
-              }), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end(),
+                          [](const CellResult& a, const CellResult& b) {
+                            return a.grid_index == b.grid_index && a.replicate == b.replicate;
+                          }),
+              cells.end());
   const nlohmann::json run_info = {{"merged_from", study_dirs}, {"started", started}, {"finished", utc_now()}};
   write_file_atomically(out_path, build_table(s, cells, run_info).dump(2) + "\n");
 }

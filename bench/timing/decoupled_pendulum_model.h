@@ -39,8 +39,11 @@ class DecoupledPendulumModel {
   double viscous() const { return viscous_; }
 
   nlohmann::json describe() const {
-    return {{"model", "decoupled_pendulums"}, {"n", N}, {"inertia", inertia_},
-            {"gravity_torque", gravity_torque_}, {"viscous", viscous_}};
+    return {{"model", "decoupled_pendulums"},
+            {"n", N},
+            {"inertia", inertia_},
+            {"gravity_torque", gravity_torque_},
+            {"viscous", viscous_}};
   }
 
  private:

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/experiments/paper_example.h"
+#include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/timing/step_floors.h"
 #include "plants/pendulum.h"
 #include "plants/sampled_run.h"
@@ -97,7 +97,7 @@ void floor_run(benchmark::State& state) {
 
 // The registration names are what the report pairs: "Simulation/<x>" with "Simulation/floor_<x>".
 BENCHMARK(plant_only)->Name("Simulation/plant_only")->Unit(benchmark::kMillisecond);
-#define STOBENCH_SIMULATION_CASE(disc, Disc, Floor)                                                  \
+#define STOBENCH_SIMULATION_CASE(disc, Disc, Floor)                                                       \
   BENCHMARK(sto_run<Discretization::Disc>)->Name("Simulation/sto_" #disc)->Unit(benchmark::kMillisecond); \
   BENCHMARK(floor_run<Floor<1>>)->Name("Simulation/floor_sto_" #disc)->Unit(benchmark::kMillisecond)
 STOBENCH_SIMULATION_CASE(explicit_euler, kExplicitEuler, SuperTwistingExplicitFloor);

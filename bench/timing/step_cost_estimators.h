@@ -9,9 +9,9 @@
 #include <string_view>
 #include <variant>
 
-#include "bench/timing/decoupled_pendulum_model.h"
-#include "bench/registry/estimator_set.h"
 #include "bench/experiments/paper_example.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/timing/step_floor_ekf.h"
 #include "bench/timing/step_floors.h"
 #include "bench/timing/step_floors_linear.h"
@@ -91,6 +91,8 @@ LevantFloor<N> make_levant_floor() {
 
 /// The paper's observer model (PlantNominalModel<Pendulum>: input, gravity, viscous; the model a
 /// study of the paper's example runs), for the n = 1 rows against the same floors.
-inline PlantNominalModel<Pendulum> paper_model() { return PlantNominalModel<Pendulum>(Pendulum::paper(), NominalTerms{}); }
+inline PlantNominalModel<Pendulum> paper_model() {
+  return PlantNominalModel<Pendulum>(Pendulum::paper(), NominalTerms{});
+}
 
 }  // namespace stobench

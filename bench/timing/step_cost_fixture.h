@@ -48,7 +48,7 @@ class StepCost : public benchmark::Fixture {
 };
 
 /// Registers StepCost/<name> for Case (a struct with kDim, kFloor and make()).
-#define STOBENCH_STEP_COST(name, Case)                                                            \
+#define STOBENCH_STEP_COST(name, Case)                                                              \
   BENCHMARK_TEMPLATE_DEFINE_F(StepCost, name, Case)(benchmark::State & state) { this->run(state); } \
   BENCHMARK_REGISTER_F(StepCost, name)->Name("StepCost/" #name)
 

@@ -86,7 +86,7 @@ class EkfFloor {
   /// The state derivative (q̇, f) at (q, v) and its Jacobian applied to the tangent columns
   /// (tq, tv): d(q̇) = tv, d(f) = (−(MgL/2) cos q tq − Vs tv) / J.
   struct Stage {
-    double dq, dv;          // derivative
+    double dq, dv;            // derivative
     double dq_t[2], dv_t[2];  // its tangents, one per initial-state direction
   };
 

@@ -23,7 +23,9 @@ struct PendulumFloorModel {
   explicit PendulumFloorModel(const DecoupledPendulumModel<N>& m)
       : inertia(m.inertia()), gravity_torque(m.gravity_torque()), viscous(m.viscous()) {}
 
-  double f(double q, double qdot, double u) const { return (u - gravity_torque * std::sin(q) - viscous * qdot) / inertia; }
+  double f(double q, double qdot, double u) const {
+    return (u - gravity_torque * std::sin(q) - viscous * qdot) / inertia;
+  }
 };
 
 /// Luenberger predictor-corrector (estimators/luenberger_observer.h):

@@ -10,18 +10,18 @@
 #include <optional>
 #include <thread>
 
-#include "bench/study/case_spec.h"
-#include "bench/study/cell_runner.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/provenance.h"
 #include "bench/metrics/statistics.h"
+#include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 #include "estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = {"velocity_rms", "velocity_max", "position_rms",
+  static const std::vector<std::string> names = {"velocity_rms", "velocity_max",     "position_rms",
                                                  "position_max", "convergence_time", "chattering"};
   return names;
 }
@@ -31,8 +31,9 @@ void check_objective(const TuneObjective& o) {
   if (std::find(names.begin(), names.end(), o.metric) == names.end()) {
     std::string message = "--metric \"" + o.metric + "\" is not a metric";
     if (auto near = closest_match(o.metric, names)) message += " (did you mean \"" + *near + "\"?)";
-    throw std::invalid_argument(message + "; expected one of velocity_rms, velocity_max, position_rms, position_max, "
-                                          "convergence_time, chattering");
+    throw std::invalid_argument(message +
+                                "; expected one of velocity_rms, velocity_max, position_rms, position_max, "
+                                "convergence_time, chattering");
   }
   if (o.aggregate != "median" && o.aggregate != "mean") {
     throw std::invalid_argument("--aggregate \"" + o.aggregate + "\": expected median or mean");
@@ -59,7 +60,8 @@ std::optional<double> cell_objective(const EstimatorOutcome& e, const TuneObject
 /// exception.
 template <class Fn>
 void parallel_for(std::size_t count, int threads, Fn fn) {
-  std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  std::size_t workers =
+      threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
   workers = std::min(workers, count);
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
@@ -88,7 +90,8 @@ std::vector<std::uint64_t> seed_range(std::uint64_t base, int from, int count) {
   return seeds;
 }
 
-nlohmann::json with_values(nlohmann::json params, const std::vector<std::string>& keys, const std::vector<double>& values) {
+nlohmann::json with_values(nlohmann::json params, const std::vector<std::string>& keys,
+                           const std::vector<double>& values) {
   for (std::size_t i = 0; i < keys.size(); ++i) params[keys[i]] = values[i];
   return params;
 }
@@ -153,7 +156,8 @@ Evaluation evaluate_params(const Scenario& scenario, const std::string& label, c
     nlohmann::json estimator = point["estimators"][index];
     estimator["params"] = params;
     point["estimators"] = nlohmann::json::array({estimator});
-    cases.push_back(parse_case(point, scenario.name + " (grid point " + std::to_string(g) + ", estimator " + label + "): $"));
+    cases.push_back(
+        parse_case(point, scenario.name + " (grid point " + std::to_string(g) + ", estimator " + label + "): $"));
     check_case(cases.back());
   }
   const std::size_t n = cases.size() * seeds.size();
@@ -177,8 +181,10 @@ Evaluation evaluate_params(const Scenario& scenario, const std::string& label, c
 TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
   const auto start_clock = std::chrono::steady_clock::now();
   check_objective(options.objective);
-  if (options.train_seeds < 1) throw std::invalid_argument("--train-seeds = " + std::to_string(options.train_seeds) + "; expected >= 1");
-  if (options.test_seeds < 1) throw std::invalid_argument("--test-seeds = " + std::to_string(options.test_seeds) + "; expected >= 1");
+  if (options.train_seeds < 1)
+    throw std::invalid_argument("--train-seeds = " + std::to_string(options.train_seeds) + "; expected >= 1");
+  if (options.test_seeds < 1)
+    throw std::invalid_argument("--test-seeds = " + std::to_string(options.test_seeds) + "; expected >= 1");
   const std::size_t index = estimator_index(scenario, options.estimator);
   const nlohmann::json& entry = scenario.grid.front().scenario["estimators"][index];
   TuneResult result;
@@ -211,14 +217,16 @@ TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
                                      entry["name"].get<std::string>() + " has " + known + ")");
     }
     const double v = read_number(numbers[key], path);
-    if (!(v > 0)) throw JsonInputError(path, "expected a number > 0 to tune on a log scale, got " + json_snippet(numbers[key]));
+    if (!(v > 0))
+      throw JsonInputError(path, "expected a number > 0 to tune on a log scale, got " + json_snippet(numbers[key]));
     result.start_values.push_back(v);
     x0.push_back(std::log(v));
   }
   const std::vector<std::uint64_t> train = seed_range(options.seed, 0, options.train_seeds);
   const std::vector<std::uint64_t> test = seed_range(options.seed, options.train_seeds, options.test_seeds);
   // The starting point must be valid: an error there is the user's, not an infeasible trial.
-  result.train_start = evaluate_params(scenario, options.estimator, result.start_params, train, options.objective, options.threads);
+  result.train_start =
+      evaluate_params(scenario, options.estimator, result.start_params, train, options.objective, options.threads);
 
   const auto values_of = [](const std::vector<double>& x) {
     std::vector<double> v;
@@ -241,9 +249,12 @@ TuneResult tune_gains(const Scenario& scenario, const TuneOptions& options) {
   result.searches = best.searches;
   result.tuned_values = values_of(best.x);
   result.tuned_params = with_values(numbers, result.keys, result.tuned_values);
-  result.train_tuned = evaluate_params(scenario, options.estimator, result.tuned_params, train, options.objective, options.threads);
-  result.test_start = evaluate_params(scenario, options.estimator, result.start_params, test, options.objective, options.threads);
-  result.test_tuned = evaluate_params(scenario, options.estimator, result.tuned_params, test, options.objective, options.threads);
+  result.train_tuned =
+      evaluate_params(scenario, options.estimator, result.tuned_params, train, options.objective, options.threads);
+  result.test_start =
+      evaluate_params(scenario, options.estimator, result.start_params, test, options.objective, options.threads);
+  result.test_tuned =
+      evaluate_params(scenario, options.estimator, result.tuned_params, test, options.objective, options.threads);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_clock).count();
   return result;
 }
@@ -277,17 +288,20 @@ nlohmann::json tuned_gains_json(const Scenario& scenario, const TuneOptions& opt
           {"provenance", provenance_json()}};
 }
 
-nlohmann::json apply_tuned_gains(nlohmann::json scenario, const nlohmann::json& gains, const std::string& gains_source) {
+nlohmann::json apply_tuned_gains(nlohmann::json scenario, const nlohmann::json& gains,
+                                 const std::string& gains_source) {
   JsonObjectReader r(gains, gains_source + ": $");
   const std::string schema = r.string("schema");
   if (schema != kTunedGainsSchema) {
-    throw JsonInputError(r.child_path("schema"), "expected \"" + std::string(kTunedGainsSchema) + "\", got \"" + schema + "\"");
+    throw JsonInputError(r.child_path("schema"),
+                         "expected \"" + std::string(kTunedGainsSchema) + "\", got \"" + schema + "\"");
   }
   const std::string label = r.string("estimator");
   const nlohmann::json& params = r.required("params");
   if (!params.is_object()) throw JsonInputError(r.child_path("params"), "expected an object of the estimator's params");
   // What produced the gains: kept for the reader, not needed to apply them.
-  for (const char* key : {"scenario", "tuned", "start", "start_params", "objective", "seeds", "search", "train", "test", "timing", "provenance"}) {
+  for (const char* key : {"scenario", "tuned", "start", "start_params", "objective", "seeds", "search", "train", "test",
+                          "timing", "provenance"}) {
     r.optional(key);
   }
   r.finish();

@@ -28,8 +28,8 @@
 #include <string_view>
 #include <vector>
 
-#include "bench/tuning/nelder_mead.h"
 #include "bench/study/scenario.h"
+#include "bench/tuning/nelder_mead.h"
 
 namespace stobench {
 
@@ -39,9 +39,9 @@ struct TuneObjective {
   /// velocity_rms, velocity_max, position_rms, position_max, convergence_time (of the velocity)
   /// or chattering (bench/study/cell_runner.h).
   std::string metric = "velocity_rms";
-  double time_weight = 0.01;            ///< [metric unit / s], ≥ 0
-  double not_converged_penalty = 1e3;   ///< [metric unit], > any converged J
-  std::string aggregate = "median";     ///< or "mean"
+  double time_weight = 0.01;           ///< [metric unit / s], ≥ 0
+  double not_converged_penalty = 1e3;  ///< [metric unit], > any converged J
+  std::string aggregate = "median";    ///< or "mean"
 };
 
 /// The metric names TuneObjective accepts, with one line each.
@@ -54,7 +54,7 @@ std::vector<std::pair<std::string, std::string>> tune_metric_catalogue();
 std::vector<std::string> natural_tuning_params(std::string_view estimator_name);
 
 struct TuneOptions {
-  std::string estimator;             ///< the label of the estimator to tune
+  std::string estimator;  ///< the label of the estimator to tune
   /// Keys of its "params" (explicit, or given by its rule), each a number > 0; empty: the natural
   /// parameters of its name.
   std::vector<std::string> params;
@@ -65,7 +65,7 @@ struct TuneOptions {
   /// replicates; the restart simplices are drawn from the same seed.
   std::uint64_t seed = 1;
   NelderMeadOptions search;
-  int threads = 0;                   ///< cells evaluated in parallel (0: every hardware thread)
+  int threads = 0;  ///< cells evaluated in parallel (0: every hardware thread)
 };
 
 /// An objective over a set of cells.
@@ -76,14 +76,14 @@ struct Evaluation {
 };
 
 struct TuneResult {
-  std::vector<std::string> keys; ///< the tuned keys: options.params, or the natural ones
-  nlohmann::json start_params;   ///< the estimator's params as given (numbers or a rule)
-  nlohmann::json tuned_params;   ///< the start point's numbers with the tuned keys replaced
+  std::vector<std::string> keys;                   ///< the tuned keys: options.params, or the natural ones
+  nlohmann::json start_params;                     ///< the estimator's params as given (numbers or a rule)
+  nlohmann::json tuned_params;                     ///< the start point's numbers with the tuned keys replaced
   std::vector<double> start_values, tuned_values;  ///< of keys, in order
   Evaluation train_start, train_tuned, test_start, test_tuned;
-  int evaluations = 0;           ///< objective evaluations of the search
+  int evaluations = 0;  ///< objective evaluations of the search
   int searches = 0;
-  double seconds = 0.0;          ///< wall clock; not reproducible
+  double seconds = 0.0;  ///< wall clock; not reproducible
 };
 
 /// The position of the estimator labelled `label` in the scenario's list (throws

@@ -54,7 +54,9 @@ class Search {
   void run(std::vector<Vertex> s) {
     const std::size_t n = s.size() - 1;
     // Stable: among equal values the older vertex ranks first (Lagarias et al., Section 2).
-    const auto order = [&] { std::stable_sort(s.begin(), s.end(), [](const Vertex& a, const Vertex& b) { return a.f < b.f; }); };
+    const auto order = [&] {
+      std::stable_sort(s.begin(), s.end(), [](const Vertex& a, const Vertex& b) { return a.f < b.f; });
+    };
     order();
     while (budget_left() && !converged(s)) {
       Point centroid(n, 0.0);
@@ -123,7 +125,9 @@ NelderMeadResult minimize_nelder_mead(const std::function<double(const std::vect
   NelderMeadResult result;
   std::uint64_t draw = 0;
   // The k-th uniform number in [0, 1) of the seed's SplitMix64 stream (53 high bits).
-  const auto uniform = [&] { return static_cast<double>(replicate_seed(options.seed, static_cast<int>(draw++)) >> 11) * 0x1p-53; };
+  const auto uniform = [&] {
+    return static_cast<double>(replicate_seed(options.seed, static_cast<int>(draw++)) >> 11) * 0x1p-53;
+  };
   const auto simplex_around = [&](const Vertex& first, bool random_edges) {
     std::vector<Vertex> simplex{first};
     for (std::size_t i = 0; i < n; ++i) {

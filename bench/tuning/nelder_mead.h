@@ -19,19 +19,19 @@
 namespace stobench {
 
 struct NelderMeadOptions {
-  double initial_step = 0.5;     ///< edge of the first simplex along each coordinate (> 0)
-  int max_evaluations = 200;     ///< budget over every restart (checked between iterations)
-  int restarts = 2;              ///< fresh simplices around the best point after the first search
-  double x_tolerance = 1e-2;     ///< converged when every vertex is this close to the best (inf-norm) ...
-  double f_tolerance = 1e-4;     ///< ... and every value is within f_tolerance·(1 + |f_best|) of it
-  std::uint64_t seed = 1;        ///< of the restart simplices
+  double initial_step = 0.5;  ///< edge of the first simplex along each coordinate (> 0)
+  int max_evaluations = 200;  ///< budget over every restart (checked between iterations)
+  int restarts = 2;           ///< fresh simplices around the best point after the first search
+  double x_tolerance = 1e-2;  ///< converged when every vertex is this close to the best (inf-norm) ...
+  double f_tolerance = 1e-4;  ///< ... and every value is within f_tolerance·(1 + |f_best|) of it
+  std::uint64_t seed = 1;     ///< of the restart simplices
 };
 
 struct NelderMeadResult {
   std::vector<double> x;  ///< the best point evaluated
   double value = 0.0;     ///< f(x)
   int evaluations = 0;
-  int searches = 0;       ///< the first search plus the restarts that ran within the budget
+  int searches = 0;  ///< the first search plus the restarts that ran within the budget
 };
 
 /// Minimizes f from x0 (non-empty); throws std::invalid_argument on bad options.

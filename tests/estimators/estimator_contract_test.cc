@@ -10,8 +10,8 @@
 #include <string>
 #include <variant>
 
-#include "bench/registry/estimator_set.h"
 #include "bench/experiments/paper_example.h"
+#include "bench/registry/estimator_set.h"
 #include "plants/nominal_model.h"
 #include "plants/pendulum.h"
 #include "tests/support/allocation_counter.h"

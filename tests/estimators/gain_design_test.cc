@@ -77,7 +77,8 @@ TEST(GainDesign, AlphaThreeFPlusMinimisesTheLambdaBound) {
   EXPECT_DOUBLE_EQ(g.alpha, 15.0);
   const double at_optimum = condition5_lambda_min(g.alpha, f_plus, q);
   EXPECT_NEAR(at_optimum, 4.0 * std::sqrt(f_plus) * 1.2 / 0.8, 1e-12 * at_optimum);
-  for (double alpha : {5.5, 10.0, 14.0, 16.0, 30.0, 100.0}) EXPECT_GT(condition5_lambda_min(alpha, f_plus, q), at_optimum);
+  for (double alpha : {5.5, 10.0, 14.0, 16.0, 30.0, 100.0})
+    EXPECT_GT(condition5_lambda_min(alpha, f_plus, q), at_optimum);
 }
 
 TEST(GainDesign, RejectsBadInputs) {

@@ -136,10 +136,12 @@ TEST(SuperTwistingObserver, ImplicitDoesNotChatterWhereExplicitDoes) {
   const std::size_t from = 100;
   const double truth = [&] {
     double tv = 0.0;
-    for (int k = 101; k <= 400; ++k) tv += std::abs(-2.0 * std::sin(2.0 * k * delta) + 2.0 * std::sin(2.0 * (k - 1) * delta));
+    for (int k = 101; k <= 400; ++k)
+      tv += std::abs(-2.0 * std::sin(2.0 * k * delta) + 2.0 * std::sin(2.0 * (k - 1) * delta));
     return tv;
   }();
-  const double tv_explicit = total_variation(observe_oscillator(Discretization::kExplicitEuler, delta, 401).qdot_hat, from);
+  const double tv_explicit =
+      total_variation(observe_oscillator(Discretization::kExplicitEuler, delta, 401).qdot_hat, from);
   for (Discretization d : {Discretization::kSemiImplicit, Discretization::kImplicit}) {
     const double tv = total_variation(observe_oscillator(d, delta, 401).qdot_hat, from);
     EXPECT_NEAR(tv / truth, 1.0, 0.02) << discretization_name(d);
@@ -192,9 +194,9 @@ TEST(SuperTwistingObserver, ParamsDescribeTheGainsAndModel) {
   EXPECT_EQ(p["lambda"][0], 17.0);
   EXPECT_EQ(p["model"]["terms"]["dry_friction"], false);
   EXPECT_EQ(p["discretization"], "explicit_euler");
-  SuperTwistingObserver<PendulumModel> implicit(paper_model(), {Vec<1>(20.0), Vec<1>(17.0)}, 1e-5,
-                                                {.discretization = Discretization::kImplicit,
-                                                 .injection_time_constant = 0.02});
+  SuperTwistingObserver<PendulumModel> implicit(
+      paper_model(), {Vec<1>(20.0), Vec<1>(17.0)}, 1e-5,
+      {.discretization = Discretization::kImplicit, .injection_time_constant = 0.02});
   EXPECT_EQ(implicit.params()["discretization"], "implicit");
   EXPECT_EQ(implicit.params()["injection_time_constant"], 0.02);
 }

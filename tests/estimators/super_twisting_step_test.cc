@@ -59,7 +59,8 @@ TEST(SuperTwistingStep, ImplicitStepIsContinuousAtTheSlidingBoundary) {
   const double z2 = 0.0, phi = 0.0, y_next = 0.0;
   const double level = kAlpha * kDelta * kDelta;
   const double excess = 1e-9;
-  const SuperTwistingPoint p = implicit_super_twisting_step(-(level + excess), z2, y_next, phi, kAlpha, kLambda, kDelta);
+  const SuperTwistingPoint p =
+      implicit_super_twisting_step(-(level + excess), z2, y_next, phi, kAlpha, kLambda, kDelta);
   const double r = excess / (kDelta * kLambda);
   EXPECT_NEAR(y_next - p.z1, r * r, 1e-3 * r * r);
   EXPECT_EQ(p.injection, kAlpha);

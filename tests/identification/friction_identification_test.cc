@@ -8,8 +8,8 @@
 
 #include "estimators/gain_design.h"
 #include "estimators/super_twisting_observer.h"
-#include "plants/friction_joint.h"
 #include "identification/log_generator.h"
+#include "plants/friction_joint.h"
 #include "plants/nominal_model.h"
 #include "plants/pendulum.h"
 #include "plants/stribeck_friction.h"
@@ -51,8 +51,7 @@ TEST(NoiseFreeLog, CoulombViscousPendulumIsRecoveredTo1e6) {
   EXPECT_LT(relative_error(id.parameter("coulomb").value, truth.joint_friction.coulomb), kTolerance);
   EXPECT_LT(relative_error(id.parameter("viscous").value, truth.joint_friction.viscous), kTolerance);
   EXPECT_LT(relative_error(id.parameter("inertia").value, truth.inertia), kTolerance);
-  EXPECT_LT(relative_error(id.parameter("gravity").value, 0.5 * truth.mass * truth.gravity * truth.length),
-            kTolerance);
+  EXPECT_LT(relative_error(id.parameter("gravity").value, 0.5 * truth.mass * truth.gravity * truth.length), kTolerance);
 }
 
 TEST(NoiseFreeLog, StribeckJointIsRecoveredTo1e6) {
@@ -83,8 +82,11 @@ TEST(NoisyLogs, TrueValuesLieWithinTwoStandardErrorsInAbout95PercentOfSeeds) {
   for (int seed = 1; seed <= kSeeds; ++seed) {
     MotionLog log = clean.log;
     // σ = 1e-4 rad and a 1e-4 rad quantum (an encoder of ~63000 counts per turn).
-    add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0,
-                             .outlier_size = 0.0, .seed = static_cast<uint64_t>(seed)});
+    add_position_noise(log, {.position_std = 1e-4,
+                             .quantization = 1e-4,
+                             .outlier_fraction = 0.0,
+                             .outlier_size = 0.0,
+                             .seed = static_cast<uint64_t>(seed)});
     const JointIdentification id = identify(log, pendulum_options()).joints[0];
     for (int i = 0; i < 4; ++i) {
       const ParameterEstimate& p = id.parameter(names[i]);
@@ -96,8 +98,8 @@ TEST(NoisyLogs, TrueValuesLieWithinTwoStandardErrorsInAbout95PercentOfSeeds) {
     // An honest covariance covers 95.4 % within ±2σ (47.7 of 50, binomial sd 1.5): 85 % (42.5)
     // is 3.5 sd below. Too large a covariance would pass that too, so ±1σ, which covers 68.3 %
     // (34.1, sd 3.3), must not cover more than 90 % (45, 3.3 sd above).
-    RecordProperty(names[i], std::to_string(covered[i]) + " within 2 sigma, " + std::to_string(within_one[i]) +
-                                 " within 1 sigma");
+    RecordProperty(
+        names[i], std::to_string(covered[i]) + " within 2 sigma, " + std::to_string(within_one[i]) + " within 1 sigma");
     EXPECT_GE(covered[i], 43) << names[i] << " within ±2σ in " << covered[i] << " of " << kSeeds;
     EXPECT_LE(within_one[i], 45) << names[i] << " within ±1σ in " << within_one[i] << " of " << kSeeds;
   }
@@ -121,8 +123,8 @@ double worst_relative_error(const JointIdentification& id) {
 TEST(Outliers, RobustLossRecoversWithin5PercentAndPlainLeastSquaresIsWorse) {
   GeneratedLog g = generate_log(Pendulum::paper(), kInput, sampling(4.0), {});
   // 1 % of the samples carry a +0.05 rad spike (a sensor glitch, 500 noise σ).
-  add_position_noise(g.log, {.position_std = 1e-4, .quantization = 0.0, .outlier_fraction = 0.01,
-                             .outlier_size = 0.05, .seed = 11});
+  add_position_noise(
+      g.log, {.position_std = 1e-4, .quantization = 0.0, .outlier_fraction = 0.01, .outlier_size = 0.05, .seed = 11});
   IdentificationOptions robust = pendulum_options();
   robust.loss = RobustLoss::kHuber;
   IdentificationOptions plain = pendulum_options();
@@ -146,8 +148,8 @@ namespace {
 TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverConverge) {
   const Pendulum truth = Pendulum::paper();
   MotionLog log = generate_log(truth, kInput, sampling(4.0), {}).log;
-  add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0,
-                           .outlier_size = 0.0, .seed = 3});
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 3});
   const JointIdentification id = identify(log, pendulum_options()).joints[0];
   const double f_plus = id.f_plus.total;
   const SuperTwistingGains gains = id.gains[0].gains;  // condition (5)
@@ -156,12 +158,16 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
   // The observer knows the identified J, G sin q and σ2 q̇ (nominal_viscous), not the dry part.
   const double j_hat = id.parameter("inertia").value;
   const double g_hat = id.parameter("gravity").value;
-  const Pendulum identified{.mass = 1.0, .gravity = 2.0 * g_hat, .length = 1.0, .inertia = j_hat,
-                            .joint_friction = {.coulomb = id.parameter("coulomb").value,
-                                               .viscous = id.parameter("viscous").value}};
+  const Pendulum identified{
+      .mass = 1.0,
+      .gravity = 2.0 * g_hat,
+      .length = 1.0,
+      .inertia = j_hat,
+      .joint_friction = {.coulomb = id.parameter("coulomb").value, .viscous = id.parameter("viscous").value}};
   using Model = PlantNominalModel<Pendulum>;
-  const Model model(identified, NominalTerms{.gravity = true, .viscous_friction = true, .dry_friction = false,
-                                             .dry_friction_sign = {}});
+  const Model model(
+      identified,
+      NominalTerms{.gravity = true, .viscous_friction = true, .dry_friction = false, .dry_friction_sign = {}});
   struct Outcome {
     double worst_unknown = 0.0;  ///< max of condition (5)'s left side over the run
     double worst_e2_late = 0.0;  ///< max |e2| after 1 s
@@ -182,8 +188,7 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
       // (y, x̂2). A stuck joint (q̇ = 0) has q̈ = 0.
       const double v = x.qdot[0];
       const double true_acc =
-          v == 0.0 ? 0.0
-                   : (s.u[0] - truth.joint_friction.force(v) - truth.gravity_forces(x.q)[0]) / truth.inertia;
+          v == 0.0 ? 0.0 : (s.u[0] - truth.joint_friction.force(v) - truth.gravity_forces(x.q)[0]) / truth.inertia;
       o.worst_unknown = std::max(o.worst_unknown, std::abs(true_acc - model.acceleration(s.t, s.y, xhat.qdot, s.u)[0]));
       o.max_speed = std::max(o.max_speed, std::abs(v));
       if (s.t >= 1.0) o.worst_e2_late = std::max(o.worst_e2_late, std::abs(x.qdot[0] - xhat.qdot[0]));
@@ -194,8 +199,8 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
   const Outcome fine = observe(1e-5);
   RecordProperty("f_plus", std::to_string(f_plus));
   RecordProperty("worst_unknown", std::to_string(fine.worst_unknown));
-  RecordProperty("e2_after_1s", std::to_string(coarse.worst_e2_late) + " at 1e-4, " +
-                                    std::to_string(fine.worst_e2_late) + " at 1e-5");
+  RecordProperty("e2_after_1s",
+                 std::to_string(coarse.worst_e2_late) + " at 1e-4, " + std::to_string(fine.worst_e2_late) + " at 1e-5");
   EXPECT_LE(coarse.worst_unknown, f_plus);
   EXPECT_LE(fine.worst_unknown, f_plus);
   // Converged, in the sense of Theorem 2: after the transient |e2| <= γ2 δ, first order in δ, so

@@ -62,7 +62,8 @@ TEST(LogCsv, UnitsScalesAndColumnOrderOfATwoJointLog) {
       "1000, 0, 180, 2, 1, x\n"
       "2000, 1, 90, 3, 2, y\n"
       "3000, 2, 0, 4, 3, z\n";
-  const MotionLog log = parse_log_csv(text, "two_joint", {.position_scale = {-1.0, 1.0}, .input_scale = {1.0, 2.0}, .max_step_ratio = 1.5});
+  const MotionLog log = parse_log_csv(
+      text, "two_joint", {.position_scale = {-1.0, 1.0}, .input_scale = {1.0, 2.0}, .max_step_ratio = 1.5});
   ASSERT_EQ(log.joints(), 2);
   ASSERT_EQ(log.samples(), 3);
   EXPECT_TRUE(log.qdot.empty());
@@ -91,8 +92,9 @@ TEST(LogCsv, WrittenLogReadsBackExactly) {
 }
 
 TEST(LogCsv, RejectsAScaleForTheWrongNumberOfJoints) {
-  EXPECT_THROW(parse_log_csv("t,q,u\n0,0,0\n1,1,1\n2,2,2\n", "one_joint", {.position_scale = {1.0, 1.0}, .input_scale = {}}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      parse_log_csv("t,q,u\n0,0,0\n1,1,1\n2,2,2\n", "one_joint", {.position_scale = {1.0, 1.0}, .input_scale = {}}),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -58,8 +58,8 @@ TEST(SampledRun, JitteredInstantsAreWithinTheirBoundAndTheTruthIsTakenThere) {
   SamplingOptions options{.delta = delta, .duration = 0.2};
   options.sensor.jitter_fraction = 0.3;
   options.sensor.seed = 99;
-  const SampledRun<1> run = simulate_sampled(kFreeMass, StepInput<1>{.amplitude = 0.0},
-                                             Estimate<1>{.qdot = Vec<1>(1.0)}, options);
+  const SampledRun<1> run =
+      simulate_sampled(kFreeMass, StepInput<1>{.amplitude = 0.0}, Estimate<1>{.qdot = Vec<1>(1.0)}, options);
   double max_offset = 0.0;
   for (std::size_t i = 0; i < run.samples.size(); ++i) {
     const double offset = run.sample_instants[i] - static_cast<double>(i) * delta;

@@ -73,9 +73,9 @@ TEST(Quantization, ExactAtCountBoundariesAndTruncatingBetween) {
   EXPECT_EQ(encoder.resolution, r);
   for (int c = -5000; c <= 5000; c += 7) {
     const double boundary = c * r;
-    EXPECT_EQ(encoder.quantize(boundary), boundary) << c;                       // exactly on a count
+    EXPECT_EQ(encoder.quantize(boundary), boundary) << c;                           // exactly on a count
     EXPECT_EQ(encoder.quantize(std::nextafter(boundary, -1e9)), (c - 1) * r) << c;  // just below
-    EXPECT_EQ(encoder.quantize(boundary + 0.5 * r), boundary) << c;              // mid-count
+    EXPECT_EQ(encoder.quantize(boundary + 0.5 * r), boundary) << c;                 // mid-count
   }
   // The error is in [0, r) everywhere.
   for (int i = 0; i < 10000; ++i) {
@@ -144,7 +144,8 @@ TEST(SensorFaults, CorruptAFractionPOfTheReadingsAndLeaveTheOthersAsWithoutFault
   }
   SensorOptions bad = clean;
   bad.faults.probability = 1.5;
-  EXPECT_THAT([&] { Sensor<1> s(bad); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("faults.probability")));
+  EXPECT_THAT([&] { Sensor<1> s(bad); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("faults.probability")));
 }
 
 }  // namespace

@@ -62,8 +62,7 @@ TEST(StickSlipRig, NominalModelKnowsTheDrive) {
   const StickSlipRig rig{.mass = 2.0, .stiffness = 3.0, .drive_velocity = 0.5, .drive_start = 0.1};
   const PlantNominalModel<StickSlipRig> model(rig, {});
   const double t = 2.0, q = 0.3;
-  EXPECT_DOUBLE_EQ(model.acceleration(t, Vec<1>(q), Vec<1>(0.0), Vec<1>(0.0))[0],
-                   3.0 * (0.1 + 0.5 * t - q) / 2.0);
+  EXPECT_DOUBLE_EQ(model.acceleration(t, Vec<1>(q), Vec<1>(0.0), Vec<1>(0.0))[0], 3.0 * (0.1 + 0.5 * t - q) / 2.0);
 }
 
 }  // namespace

@@ -103,7 +103,8 @@ TEST(TruthIntegrator, FrictionFreePendulumConservesEnergy) {
   TruthSimulator<Pendulum> sim(p, {});
   sim.reset(0.0, Vec<1>(1.0), Vec<1>(0.0));
   const auto energy = [&] {
-    return 0.5 * p.inertia * sim.qdot()[0] * sim.qdot()[0] + 0.5 * p.mass * p.gravity * p.length * (1 - std::cos(sim.q()[0]));
+    return 0.5 * p.inertia * sim.qdot()[0] * sim.qdot()[0] +
+           0.5 * p.mass * p.gravity * p.length * (1 - std::cos(sim.q()[0]));
   };
   const double e0 = energy();
   double max_drift = 0.0;

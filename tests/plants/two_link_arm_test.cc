@@ -142,8 +142,8 @@ TEST(TwoLinkArm, ComputedTorqueFedTheSuperTwistingEstimateConverges) {
   // but a wrong Coriolis sign, a lost coordinate or an unstable loop exceeds it by orders.
   const TwoLinkArm arm;
   const PlantNominalModel<TwoLinkArm> model(arm, {});
-  SuperTwistingObserver<PlantNominalModel<TwoLinkArm>> observer(
-      model, {Vec<2>::Constant(30.0), Vec<2>::Constant(20.0)}, 1e-4);
+  SuperTwistingObserver<PlantNominalModel<TwoLinkArm>> observer(model, {Vec<2>::Constant(30.0), Vec<2>::Constant(20.0)},
+                                                                1e-4);
   TrackingController<TwoLinkArm> controller(arm, {});
   const Estimate<2> x0{Vec<2>(0.2, -0.1), Vec<2>::Zero()};
   const SampledRun<2> run = simulate_with_estimate_feedback(arm, controller, x0, {.delta = 1e-4, .duration = 3.0},

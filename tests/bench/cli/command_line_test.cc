@@ -29,30 +29,28 @@ const std::string kScenario = std::string(STOBENCH_SOURCE_DIR) + "/bench/scenari
 
 INSTANTIATE_TEST_SUITE_P(
     EverySubcommand, CommandLine,
-    ::testing::Values(BadCommandLine{"", "A subcommand is required"},
-                      BadCommandLine{"frobnicate", "unknown command \"frobnicate\"; the commands are: "},
-                      BadCommandLine{"paper --bogus", "--bogus"},
-                      BadCommandLine{"paper --delta abc", "Could not convert: --delta = abc"},
-                      BadCommandLine{"paper --delta -1", "sampling.delta must be a finite number > 0"},
-                      BadCommandLine{"paper --estimators luenberger,nope", "unknown estimator \"nope\""},
-                      BadCommandLine{"theorem2 --deltas 1e-3", "at least two"},
-                      BadCommandLine{"discretizations --bogus", "--bogus"},
-                      BadCommandLine{"run", "scenario is required"},
-                      BadCommandLine{"run /no/such/file.json", "File does not exist"},
-                      BadCommandLine{"run /etc/hostname", "not valid JSON"},
-                      BadCommandLine{"merge /tmp --out /tmp/never.json", "not a study directory"},
-                      BadCommandLine{"merge --out /tmp/never.json", "shards is required"},
-                      BadCommandLine{"report /etc/hostname", "not valid JSON"},
-                      BadCommandLine{"list --bogus", "--bogus"},
-                      BadCommandLine{"identify /no/such/log.csv --model stribeck --out /tmp/never.json", "cannot be opened"},
-                      BadCommandLine{"simulate-log nonsense --out /tmp/never.csv", "nonsense"},
-                      BadCommandLine{"stick-slip --law nonsense", "nonsense"},
-                      BadCommandLine{"tune /no/such/file.json --estimator x --params a", "File does not exist"}),
+    ::testing::Values(
+        BadCommandLine{"", "A subcommand is required"},
+        BadCommandLine{"frobnicate", "unknown command \"frobnicate\"; the commands are: "},
+        BadCommandLine{"paper --bogus", "--bogus"},
+        BadCommandLine{"paper --delta abc", "Could not convert: --delta = abc"},
+        BadCommandLine{"paper --delta -1", "sampling.delta must be a finite number > 0"},
+        BadCommandLine{"paper --estimators luenberger,nope", "unknown estimator \"nope\""},
+        BadCommandLine{"theorem2 --deltas 1e-3", "at least two"}, BadCommandLine{"discretizations --bogus", "--bogus"},
+        BadCommandLine{"run", "scenario is required"}, BadCommandLine{"run /no/such/file.json", "File does not exist"},
+        BadCommandLine{"run /etc/hostname", "not valid JSON"},
+        BadCommandLine{"merge /tmp --out /tmp/never.json", "not a study directory"},
+        BadCommandLine{"merge --out /tmp/never.json", "shards is required"},
+        BadCommandLine{"report /etc/hostname", "not valid JSON"}, BadCommandLine{"list --bogus", "--bogus"},
+        BadCommandLine{"identify /no/such/log.csv --model stribeck --out /tmp/never.json", "cannot be opened"},
+        BadCommandLine{"simulate-log nonsense --out /tmp/never.csv", "nonsense"},
+        BadCommandLine{"stick-slip --law nonsense", "nonsense"},
+        BadCommandLine{"tune /no/such/file.json --estimator x --params a", "File does not exist"}),
     [](const ::testing::TestParamInfo<BadCommandLine>& info) { return "case" + std::to_string(info.index); });
 
 TEST(CommandLine, ShardMustBeIOfN) {
-  const testing::CommandResult r =
-      testing::run_command(std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(kScenario) + " --shard 3/2 --out /tmp/never");
+  const testing::CommandResult r = testing::run_command(
+      std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(kScenario) + " --shard 3/2 --out /tmp/never");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--shard expects i/N"), std::string::npos) << r.output;
 }

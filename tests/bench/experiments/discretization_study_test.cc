@@ -42,8 +42,8 @@ TEST(DiscretizationStudy, ImplicitVelocityVariesLessThanTheTruthExplicitMore) {
   // difference (θ(t_k) − θ(t_{k−1}))/δ, the mean of θ̇ over one interval, and a mean over
   // intervals has no more total variation than θ̇ itself: ratio <= 1. The explicit form's sign
   // switching adds variation on top of the truth's: ratio > 1.
-  const DiscretizationStudy study = run_discretization_study(
-      {}, {kAllDiscretizations.begin(), kAllDiscretizations.end()}, {1e-2, 3e-3}, 0.0);
+  const DiscretizationStudy study =
+      run_discretization_study({}, {kAllDiscretizations.begin(), kAllDiscretizations.end()}, {1e-2, 3e-3}, 0.0);
   for (const DiscretizationPoint& p : study.points) {
     if (p.delta != 1e-2) continue;
     if (p.discretization == Discretization::kExplicitEuler) {

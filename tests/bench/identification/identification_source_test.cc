@@ -11,9 +11,9 @@
 #include <string>
 #include <type_traits>
 
-#include "bench/study/case_spec.h"
 #include "bench/io/json_reader.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
 
 namespace stobench {
@@ -51,10 +51,11 @@ nlohmann::json identification(int joints = 1) {
               {"rule": "levant", "alpha": 6.6, "lambda": 3.7,
                "condition5": {"margin": -0.9, "satisfied": false}}]
   })");
-  nlohmann::json doc = {{"schema", kIdentificationSchema},
-                        {"kind", "friction_identification"},
-                        {"results", {{"options", {{"nominal_viscous", true}, {"k_sigma", 3.0}, {"q", 0.5}}},
-                                     {"joints", nlohmann::json::array()}}}};
+  nlohmann::json doc = {
+      {"schema", kIdentificationSchema},
+      {"kind", "friction_identification"},
+      {"results",
+       {{"options", {{"nominal_viscous", true}, {"k_sigma", 3.0}, {"q", 0.5}}}, {"joints", nlohmann::json::array()}}}};
   for (int j = 0; j < joints; ++j) doc["results"]["joints"].push_back(joint);
   return doc;
 }
@@ -165,9 +166,11 @@ TEST(IdentificationSource, MalformedOrMismatchedFilesNameTheFileAndThePath) {
   bad_f_plus["results"]["joints"][0]["f_plus"]["value"] = "large";
   const Case cases[] = {
       {"wrong schema", bad_schema, "id.json: $.schema: expected \"stobench/identification/v1\""},
-      {"two joints for the pendulum", identification(2), "id.json: $.results.joints: 2 joint(s) identified, but the plant of s.json has 1"},
+      {"two joints for the pendulum", identification(2),
+       "id.json: $.results.joints: 2 joint(s) identified, but the plant of s.json has 1"},
       {"no Coulomb level", no_coulomb, "id.json: $.results.joints[0].parameters.coulomb"},
-      {"negative viscous", negative_viscous, "id.json: $.results.joints[0].parameters.viscous.value: expected a number >= 0"},
+      {"negative viscous", negative_viscous,
+       "id.json: $.results.joints[0].parameters.viscous.value: expected a number >= 0"},
       {"no gains", no_gains, "id.json: $.results.joints[0].gains: has no \"condition5\" recommendation"},
       {"unknown rule", unknown_rule, "id.json: $.results.joints[0].gains[0].rule"},
       {"f+ not a number", bad_f_plus, "id.json: $.results.joints[0].f_plus.value"},

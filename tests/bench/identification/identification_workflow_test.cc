@@ -101,8 +101,8 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
     ASSERT_EQ(row["converged_fraction"], 1.0) << row.dump(1);
     max_error[g] = row["velocity"]["max_after_convergence"]["median"].get<double>();
   }
-  RecordProperty("velocity_error_after_convergence", std::to_string(max_error[0]) + " at 1e-4, " +
-                                                         std::to_string(max_error[1]) + " at 1e-5");
+  RecordProperty("velocity_error_after_convergence",
+                 std::to_string(max_error[0]) + " at 1e-4, " + std::to_string(max_error[1]) + " at 1e-5");
   EXPECT_GT(max_error[1] / max_error[0], 0.05);
   EXPECT_LT(max_error[1] / max_error[0], 0.2);
   fs::remove_all(dir);
@@ -112,8 +112,8 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
 /// message, and no study directory.
 void expect_rejected(const fs::path& dir, const fs::path& scenario, const std::string& identification,
                      const std::string& fragment) {
-  const auto r = run_command(kBinary + " run " + shell_quote(scenario) + " --identification " + shell_quote(identification) +
-                             " --quiet --out " + shell_quote(dir / "out"));
+  const auto r = run_command(kBinary + " run " + shell_quote(scenario) + " --identification " +
+                             shell_quote(identification) + " --quiet --out " + shell_quote(dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << identification << "\n" << r.output;
   EXPECT_NE(r.output.find(fragment), std::string::npos) << identification << "\n" << r.output;
   EXPECT_FALSE(fs::exists(dir / "out")) << identification << ": a study was started";
@@ -125,7 +125,8 @@ TEST(IdentificationWorkflow, MalformedAndMismatchedIdentificationFilesExitTwoNam
   nlohmann::json short_scenario = stribeck_block_scenario();
   short_scenario["sampling"]["duration"] = 3.0;
   write_json(scenario, short_scenario);
-  ASSERT_EQ(run_command(kBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log)).exit_code, 0);
+  ASSERT_EQ(run_command(kBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log)).exit_code,
+            0);
   ASSERT_EQ(run_command(kBinary + " identify " + shell_quote(log) + " --out " + shell_quote(id)).exit_code, 0);
   const nlohmann::json good = read_json(id);
 
@@ -136,13 +137,15 @@ TEST(IdentificationWorkflow, MalformedAndMismatchedIdentificationFilesExitTwoNam
   nlohmann::json wrong_schema = good;
   wrong_schema["schema"] = "stobench/identification/v0";
   write_json(dir / "schema.json", wrong_schema);
-  expect_rejected(dir, scenario, (dir / "schema.json").string(), "schema.json: $.schema: expected \"stobench/identification/v1\"");
+  expect_rejected(dir, scenario, (dir / "schema.json").string(),
+                  "schema.json: $.schema: expected \"stobench/identification/v1\"");
 
   nlohmann::json two_joints = good;
   two_joints["results"]["joints"].push_back(good["results"]["joints"][0]);
   write_json(dir / "two.json", two_joints);
-  expect_rejected(dir, scenario, (dir / "two.json").string(),
-                  "two.json: $.results.joints: 2 joint(s) identified, but the plant of " + scenario.string() + " has 1");
+  expect_rejected(
+      dir, scenario, (dir / "two.json").string(),
+      "two.json: $.results.joints: 2 joint(s) identified, but the plant of " + scenario.string() + " has 1");
 
   nlohmann::json no_inertia = good;
   no_inertia["results"]["joints"][0]["parameters"].erase("inertia");
@@ -167,7 +170,8 @@ TEST(IdentificationWorkflow, BadScenarioForSimulateLogExitsTwoNamingThePathAndWr
   EXPECT_FALSE(fs::exists(log));
 
   write_json(dir / "valid.json", stribeck_block_scenario());
-  r = run_command(kBinary + " simulate-log " + shell_quote(dir / "valid.json") + " --noise -1 --out " + shell_quote(log));
+  r = run_command(kBinary + " simulate-log " + shell_quote(dir / "valid.json") + " --noise -1 --out " +
+                  shell_quote(log));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("$.measurement.noise.std"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(log));

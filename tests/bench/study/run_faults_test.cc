@@ -134,8 +134,8 @@ TEST(RunFaults, AFullDiskIsAClearErrorKeepsTheFinishedCellsAndTheRerunResumes) {
   fs::create_directories(base);
   const std::string scenario_path = (base / "s.json").string();
   std::ofstream(scenario_path) << j.dump();
-  const std::string command = std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) +
-                              " --out " + testing::shell_quote(base.string()) + " --quiet --threads 1";
+  const std::string command = std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) + " --out " +
+                              testing::shell_quote(base.string()) + " --quiet --threads 1";
   const testing::CommandResult full = testing::run_command("trap '' XFSZ; ulimit -f 4; " + command);
   EXPECT_EQ(full.exit_code, 1) << full.output;
   EXPECT_NE(full.output.find("disk full?"), std::string::npos) << full.output;

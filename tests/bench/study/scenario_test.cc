@@ -65,7 +65,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"duplicate_labels.json", "$.estimators[1].label", "duplicate label"},
         BadCase{"bad_sweep_value_in_grid.json", "(grid point 1): $.sampling.delta", "expected a number > 0"},
         BadCase{"unknown_friction_law.json", "$.plant.friction.law", "did you mean \"stribeck\"?"},
-        BadCase{"bad_friction_value.json", "$.plant.friction", "friction.static_friction must be finite and >= friction.coulomb"},
+        BadCase{"bad_friction_value.json", "$.plant.friction",
+                "friction.static_friction must be finite and >= friction.coulomb"},
         BadCase{"arm_mixed_laws.json", "$.plant.friction[1].law", "every joint must have the same law"},
         BadCase{"unknown_controller.json", "$.controller.type", "did you mean \"twisting\"?"},
         BadCase{"bad_chirp.json", "$.controller.sweep_time", "expected a number > 0"},
@@ -74,7 +75,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_jitter.json", "$.measurement", "sensor.jitter_fraction must be in [0, 0.5)"},
         BadCase{"quantization_both.json", "$.measurement.quantization", "exactly one of"},
         BadCase{"bad_disturbance.json", "$.disturbance.amplitud", "did you mean \"amplitude\"?"},
-        BadCase{"bad_mismatch.json", "$.estimators[0].model.mismatch", "parameter_fraction must be a finite number > -1"},
+        BadCase{"bad_mismatch.json", "$.estimators[0].model.mismatch",
+                "parameter_fraction must be a finite number > -1"},
         BadCase{"not_json.json", "not_json.json", "not valid JSON"}),
     [](const ::testing::TestParamInfo<BadCase>& info) {
       std::string name = info.param.file;
@@ -85,9 +87,9 @@ TEST(BadScenarioCommandLine, ExitsNonZeroNamingThePathAndWritesNothing) {
   const fs::path out = fs::temp_directory_path() / "stobench_bad_scenario_cli";
   fs::remove_all(out);
   for (const auto& entry : fs::directory_iterator(kBadScenarios)) {
-    const testing::CommandResult r = testing::run_command(std::string(STOBENCH_BINARY) + " run " +
-                                                          testing::shell_quote(entry.path().string()) + " --out " +
-                                                          testing::shell_quote(out.string()) + " --quiet");
+    const testing::CommandResult r =
+        testing::run_command(std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(entry.path().string()) +
+                             " --out " + testing::shell_quote(out.string()) + " --quiet");
     EXPECT_EQ(r.exit_code, 2) << entry.path() << "\n" << r.output;
     EXPECT_NE(r.output.find("stobench: error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos) << r.output;

@@ -11,8 +11,8 @@
 #include <fstream>
 #include <thread>
 
-#include "bench/study/cell_runner.h"
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
 #include "tests/support/run_command.h"
 
@@ -115,12 +115,14 @@ TEST(RunCell, SharedTruthAndReusedBuffersGiveTheCellsComputedFromScratch) {
   j["measurement"].erase("jitter");
   j["estimators"].push_back({{"name", "kalman"}, {"params", {{"noise_density", 1e3}, {"measurement_variance", 1e-8}}}});
   const Scenario s = parse_scenario(j, "inline");
-  const std::vector<CaseSpec> cases = {parse_case(s.grid[0].scenario, "inline"), parse_case(s.grid[1].scenario, "inline")};
+  const std::vector<CaseSpec> cases = {parse_case(s.grid[0].scenario, "inline"),
+                                       parse_case(s.grid[1].scenario, "inline")};
   TruthCache cache(1);  // smaller than the grid: an evicted grid point is simulated again
   CellWorkspace workspace;
   const std::vector<std::pair<int, std::uint64_t>> order = {{0, 7}, {0, 8}, {1, 7}, {0, 9}, {1, 8}, {0, 7}};
   for (const auto& [g, seed] : order) {
-    EXPECT_EQ(metrics_of(run_cell(cases[g], g, 0, seed, &cache, &workspace)), metrics_of(run_cell(cases[g], g, 0, seed)))
+    EXPECT_EQ(metrics_of(run_cell(cases[g], g, 0, seed, &cache, &workspace)),
+              metrics_of(run_cell(cases[g], g, 0, seed)))
         << "grid point " << g << ", seed " << seed;
   }
   // The noise is still the seed's: two seeds of one grid point differ.
@@ -140,7 +142,8 @@ TEST(RunCell, EveryPlantLawAndControllerRuns) {
       {{{"type", "mass_spring"}, {"friction", lugre}}, {{"type", "chirp"}, {"end_frequency", 2}}, 1},
       {{{"type", "stick_slip_rig"}}, {{"type", "none"}}, 1},
       {{{"type", "stick_slip_rig"}, {"friction", lugre}},
-       {{"type", "multisine"}, {"amplitudes", {0.1, 0.2}}, {"frequencies", {1, 3}}}, 1},
+       {{"type", "multisine"}, {"amplitudes", {0.1, 0.2}}, {"frequencies", {1, 3}}},
+       1},
       {{{"type", "two_link_arm"}}, {{"type", "tracking"}}, 2},
       {{{"type", "two_link_arm"}, {"friction", {stribeck, stribeck}}}, {{"type", "tracking"}, {"law", "pd"}}, 2},
       {{{"type", "two_link_arm"}, {"friction", lugre}}, {{"type", "tracking"}}, 2},
@@ -233,8 +236,9 @@ int interrupt_then_resume(int signal, const std::string& name) {
   EXPECT_LT(before, 80) << "the study finished before the signal; make it longer";
   EXPECT_FALSE(fs::exists(out / name / "table.json"));
 
-  const testing::CommandResult resumed = testing::run_command(binary + " run " + testing::shell_quote(scenario_path) +
-                                                              " --out " + testing::shell_quote(out.string()) + " --quiet");
+  const testing::CommandResult resumed =
+      testing::run_command(binary + " run " + testing::shell_quote(scenario_path) + " --out " +
+                           testing::shell_quote(out.string()) + " --quiet");
   EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find(std::to_string(before) + " resumed from disk"), std::string::npos) << resumed.output;
   const StudyOutcome uninterrupted = run(parse_scenario(study, "inline"), reference, 2);
@@ -266,9 +270,9 @@ TEST(StudyRunner, AnOutputThatCannotBeWrittenIsAClearErrorAndWritesNothing) {
   std::ofstream(blocker) << "x";
   const std::string scenario_path = (base / "s.json").string();
   std::ofstream(scenario_path) << small_study("unwritable", 1).dump();
-  const testing::CommandResult r = testing::run_command(std::string(STOBENCH_BINARY) + " run " +
-                                                        testing::shell_quote(scenario_path) + " --out " +
-                                                        testing::shell_quote(blocker.string()) + " --quiet");
+  const testing::CommandResult r =
+      testing::run_command(std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) + " --out " +
+                           testing::shell_quote(blocker.string()) + " --quiet");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("stobench: run failed: cannot create directory"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(blocker.string()), std::string::npos) << r.output;
@@ -295,7 +299,8 @@ TEST(Shard, ParsesIOfNAndRejectsTheRest) {
   const Shard s = parse_shard("2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
-  for (const char* bad : {"5/5", "-1/2", "1", "a/b", "1/0", "1/2x", ""}) EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
+  for (const char* bad : {"5/5", "-1/2", "1", "a/b", "1/0", "1/2x", ""})
+    EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
 }
 
 }  // namespace

@@ -39,14 +39,13 @@ const BenchmarkRow& row(const std::vector<BenchmarkRow>& rows, const std::string
 
 TEST(BenchReport, MediansAggregatesAndConvertsUnitsToNanosecondsPerStep) {
   // 1000 steps in 15 us is 15 ns/step; the mean aggregate (99 us) must be ignored for the median.
-  const nlohmann::json doc = {
-      {"context", {{"stobench_git_commit", "abc"}}},
-      {"benchmarks",
-       {entry("StepCost/sto_paper_explicit_euler_n1", 15.0, "us", 1000, 1, "StepCost/floor_sto_explicit_euler_n1",
-              "median"),
-        entry("StepCost/sto_paper_explicit_euler_n1", 99.0, "us", 1000, 1, "StepCost/floor_sto_explicit_euler_n1",
-              "mean"),
-        entry("StepCost/floor_sto_explicit_euler_n1", 10000.0, "ns", 1000, 1, "", "median")}}};
+  const nlohmann::json doc = {{"context", {{"stobench_git_commit", "abc"}}},
+                              {"benchmarks",
+                               {entry("StepCost/sto_paper_explicit_euler_n1", 15.0, "us", 1000, 1,
+                                      "StepCost/floor_sto_explicit_euler_n1", "median"),
+                                entry("StepCost/sto_paper_explicit_euler_n1", 99.0, "us", 1000, 1,
+                                      "StepCost/floor_sto_explicit_euler_n1", "mean"),
+                                entry("StepCost/floor_sto_explicit_euler_n1", 10000.0, "ns", 1000, 1, "", "median")}}};
   const std::vector<BenchmarkRow> rows = read_benchmark_rows(doc, "f.json");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_DOUBLE_EQ(row(rows, "StepCost/sto_paper_explicit_euler_n1").ns_per_step, 15.0);
@@ -74,7 +73,8 @@ TEST(BenchReport, TargetsUseRatiosAndPerCoordinateCost) {
   // n = 12 at 48 ns/step is 4 ns per coordinate, 0.4 of the 10 ns at n = 1: exactly at the limit.
   const nlohmann::json doc = {
       {"benchmarks",
-       {entry("StepCost/sto_explicit_euler_n1", 10.0, "ns", 1, 1), entry("StepCost/sto_explicit_euler_n12", 48.0, "ns", 1, 12),
+       {entry("StepCost/sto_explicit_euler_n1", 10.0, "ns", 1, 1),
+        entry("StepCost/sto_explicit_euler_n12", 48.0, "ns", 1, 12),
         entry("StepCost/sto_paper_implicit_n1", 40.0, "ns", 1, 1, "StepCost/floor_sto_implicit_n1"),
         entry("StepCost/floor_sto_implicit_n1", 20.0, "ns", 1, 1)}}};
   const std::vector<PerformanceTarget> targets = evaluate_targets(read_benchmark_rows(doc, "f.json"));
@@ -98,12 +98,11 @@ TEST(BenchReport, TargetsUseRatiosAndPerCoordinateCost) {
 TEST(BenchReport, BaselineTargetsAreRatiosToTheirFloors) {
   // EKF on the paper's model at 30 ns against a 25 ns floor: 1.2, exactly at its limit;
   // high-gain at n = 12: 160 against 100 ns, 1.6, over its 1.5.
-  const nlohmann::json doc = {
-      {"benchmarks",
-       {entry("StepCost/ekf_paper_n1", 30.0, "ns", 1, 1, "StepCost/floor_ekf_n1"),
-        entry("StepCost/floor_ekf_n1", 25.0, "ns", 1, 1),
-        entry("StepCost/high_gain_n12", 160.0, "ns", 1, 12, "StepCost/floor_high_gain_n12"),
-        entry("StepCost/floor_high_gain_n12", 100.0, "ns", 1, 12)}}};
+  const nlohmann::json doc = {{"benchmarks",
+                               {entry("StepCost/ekf_paper_n1", 30.0, "ns", 1, 1, "StepCost/floor_ekf_n1"),
+                                entry("StepCost/floor_ekf_n1", 25.0, "ns", 1, 1),
+                                entry("StepCost/high_gain_n12", 160.0, "ns", 1, 12, "StepCost/floor_high_gain_n12"),
+                                entry("StepCost/floor_high_gain_n12", 100.0, "ns", 1, 12)}}};
   int checked = 0;
   for (const PerformanceTarget& t : evaluate_targets(read_benchmark_rows(doc, "f.json"))) {
     if (t.description == "ekf step, n = 1 (paper's model), / scalar floor") {

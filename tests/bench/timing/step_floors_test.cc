@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "bench/timing/benchmark_inputs.h"
 #include "bench/experiments/paper_example.h"
+#include "bench/timing/benchmark_inputs.h"
 #include "bench/timing/step_cost_estimators.h"
-#include "estimators/tuning_rules.h"
 #include "estimators/super_twisting_observer.h"
+#include "estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {
@@ -19,9 +19,9 @@ template <int N, class Floor>
 void expect_floor_matches_observer(Discretization d) {
   const StepWindow<N>& window = paper_step_window<N>();
   const SuperTwistingFloorGains g;
-  SuperTwistingObserver<DecoupledPendulumModel<N>> sto(
-      DecoupledPendulumModel<N>(), {Vec<N>::Constant(g.alpha), Vec<N>::Constant(g.lambda)}, g.delta,
-      {.discretization = d, .injection_time_constant = 0.01});
+  SuperTwistingObserver<DecoupledPendulumModel<N>> sto(DecoupledPendulumModel<N>(),
+                                                       {Vec<N>::Constant(g.alpha), Vec<N>::Constant(g.lambda)}, g.delta,
+                                                       {.discretization = d, .injection_time_constant = 0.01});
   Floor floor(g, DecoupledPendulumModel<N>());
   // From the true state (sliding from the first step) and from x̂ = 0 (the reaching phase, where
   // the implicit forms take their non-sliding branch).

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "bench/study/case_spec.h"
-#include "bench/registry/estimator_set.h"
 #include "bench/io/json_reader.h"
+#include "bench/registry/estimator_set.h"
+#include "bench/study/case_spec.h"
 #include "bench/tuning/nelder_mead.h"
 #include "estimators/gain_design.h"
 #include "estimators/tuning_rules.h"
@@ -46,7 +46,8 @@ TEST(NelderMead, FindsAShiftedQuadraticMinimumAndAvoidsInfeasiblePoints) {
   const auto f = [](const std::vector<double>& x) {
     if (x[0] < 0.5) return std::nan("");
     double s = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) s += static_cast<double>(i + 1) * std::pow(x[i] - static_cast<double>(i + 1), 2);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      s += static_cast<double>(i + 1) * std::pow(x[i] - static_cast<double>(i + 1), 2);
     return s;
   };
   NelderMeadOptions o;
@@ -118,7 +119,9 @@ nlohmann::json pendulum_scenario(const nlohmann::json& params, double delta = 1e
     "metrics": {"position_band": 1e-4, "velocity_band": 0.1}
   })");
   j["sampling"] = {{"delta", delta}, {"duration", duration}};
-  j["estimators"] = {{{"name", "super_twisting"}, {"label", "sto"}, {"params", params},
+  j["estimators"] = {{{"name", "super_twisting"},
+                      {"label", "sto"},
+                      {"params", params},
                       {"model", {{"gravity", true}, {"viscous_friction", true}, {"dry_friction", false}}}}};
   return j;
 }
@@ -148,7 +151,8 @@ TEST(GainTuner, FindsTheBestLambdaOfAnExhaustiveSearch) {
   std::vector<double> lambdas, js;
   for (int i = 0; i < kGrid; ++i) {
     lambdas.push_back(2.0 * std::exp(i * step));
-    js.push_back(evaluate_params(s, "sto", {{"alpha", 20}, {"lambda", lambdas.back()}}, train, o.objective, 2).objective);
+    js.push_back(
+        evaluate_params(s, "sto", {{"alpha", 20}, {"lambda", lambdas.back()}}, train, o.objective, 2).objective);
   }
   const double best_j = *std::min_element(js.begin(), js.end());
   ASSERT_LT(best_j, o.objective.not_converged_penalty);
@@ -337,7 +341,8 @@ TEST(GainTuner, RejectsBadOptionsNamingThem) {
 
 TEST(TunedGainsFile, ReplacesTheParamsOfTheLabelledEstimator) {
   const nlohmann::json scenario = pendulum_scenario({{"rule", "condition5"}, {"f_plus", 5}});
-  const nlohmann::json gains = {{"schema", kTunedGainsSchema}, {"estimator", "sto"}, {"params", {{"alpha", 9}, {"lambda", 4}}}};
+  const nlohmann::json gains = {
+      {"schema", kTunedGainsSchema}, {"estimator", "sto"}, {"params", {{"alpha", 9}, {"lambda", 4}}}};
   const nlohmann::json applied = apply_tuned_gains(scenario, gains, "g.json");
   EXPECT_EQ(applied["estimators"][0]["params"], gains["params"]);
   nlohmann::json other = gains;
@@ -369,9 +374,9 @@ TEST(TuneCommandLine, WritesAGainsFileThatRunAccepts) {
                            "--train-seeds 1 --test-seeds 1 --max-evaluations 12 --out " + testing::shell_quote(gains));
   ASSERT_EQ(tune.exit_code, 0) << tune.output;
   const nlohmann::json file = nlohmann::json::parse(std::ifstream(gains));
-  const testing::CommandResult run = testing::run_command(bin + " run " + testing::shell_quote(scenario) + " --gains " +
-                                                          testing::shell_quote(gains) + " --quiet --out " +
-                                                          testing::shell_quote(dir.string()));
+  const testing::CommandResult run =
+      testing::run_command(bin + " run " + testing::shell_quote(scenario) + " --gains " + testing::shell_quote(gains) +
+                           " --quiet --out " + testing::shell_quote(dir.string()));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   // The study records the gains it ran with.
   const nlohmann::json recorded = nlohmann::json::parse(std::ifstream(dir / "tune_test" / "scenario.json"));
@@ -406,7 +411,8 @@ TEST(TuneCommandLine, TunesSeveralEstimatorsFromTheirRulesIntoOneFileEach) {
   const testing::CommandResult ok =
       testing::run_command(tune + "--estimator luenberger,levant --out-dir " + testing::shell_quote(gains));
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
-  std::string run = bin + " run " + testing::shell_quote(scenario) + " --quiet --out " + testing::shell_quote(dir.string());
+  std::string run =
+      bin + " run " + testing::shell_quote(scenario) + " --quiet --out " + testing::shell_quote(dir.string());
   for (const std::string label : {"luenberger", "levant"}) {
     const nlohmann::json file = nlohmann::json::parse(std::ifstream(fs::path(gains) / (label + ".gains.json")));
     EXPECT_EQ(file["estimator"], label);
