@@ -4,3 +4,4 @@ target_link_libraries(logs PUBLIC plants)
 
 add_library(identification friction_identification.cc)
 target_link_libraries(identification PUBLIC logs estimators Ceres::ceres)
+stobench_use_pch(FROM stobench_pch logs identification)

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite; non-zero on any failure.
-# What CI runs (.ci/run), in three stages:
-#   1. the Release build and every test (ctest);
-#   2. the same tests built with AddressSanitizer + UndefinedBehaviorSanitizer (build-sanitize/),
-#      but one slow Monte Carlo test (SANITIZE_EXCLUDE below);
-#   3. each libFuzzer target (tests/fuzz, built with clang in build-fuzz/) for
-#      STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed corpus.
-# Usage: scripts/test.sh [--quick]      (--quick: stage 1 only)
+# What CI runs (.ci/run), in stages, each printing its time:
+#   install    the missing Debian packages (scripts/install_deps.sh);
+#   format     every C++ file formatted as .clang-format says (scripts/check_format.sh);
+#   release    the Release build (g++, the flags of the published numbers) and every test (ctest),
+#              the include-direction test among them;
+#   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
+#              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
+#              test (SANITIZE_EXCLUDE below), then each libFuzzer target of tests/fuzz for
+#              STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed corpus.
+# Usage: scripts/test.sh [--quick]      (--quick: install, format and release only)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 quick=0
@@ -22,6 +25,19 @@ trap 'rm -rf "$log_dir"' EXIT
 
 passed=0
 failed=0
+stage_times=()
+stage_start=0
+begin_stage() {
+  stage_name="$1"
+  stage_start="$(date +%s)"
+  echo "== stage $stage_name: $2"
+}
+end_stage() {
+  local seconds=$(($(date +%s) - stage_start))
+  stage_times+=("$stage_name $((seconds / 60)) min $((seconds % 60)) s")
+  echo "== stage $stage_name took $((seconds / 60)) min $((seconds % 60)) s"
+}
+
 # Runs ctest in a build directory and adds its counts to the totals.
 run_ctest() {
   local build_dir="$1" name="$2" status=0
@@ -42,30 +58,38 @@ run_ctest() {
   if [ "$status" -ne 0 ] && [ "$fails" -eq 0 ]; then failed=$((failed + 1)); fi
 }
 
+begin_stage install "the Debian packages stobench needs"
+bash "$repo/scripts/install_deps.sh"
+end_stage
+
+begin_stage format "clang-format check"
+if bash "$repo/scripts/check_format.sh"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
+end_stage
+
+begin_stage release "Release build (g++) and the whole suite"
 bash "$repo/scripts/build.sh" "$repo/build"
 run_ctest "$repo/build" release
+end_stage
 
-# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in stage 1,
-# and the faster identification tests run its code under the sanitizers.
+# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in the release
+# stage, and the faster identification tests run its code under the sanitizers.
 SANITIZE_EXCLUDE='NoisyLogs'
 
 if [ "$quick" -eq 0 ]; then
-  echo "== sanitizers: ASan + UBSan build of the suite"
-  bash "$repo/scripts/build.sh" "$repo/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTOBENCH_SANITIZE=ON \
-    -DSTOBENCH_BUILD_BENCHMARKS=OFF
+  begin_stage sanitize "one clang build with ASan + UBSan for the suite and the fuzzers"
+  bash "$repo/scripts/build.sh" "$repo/build-sanitize" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+    -DSTOBENCH_SANITIZE=ON -DSTOBENCH_FUZZ=ON -DSTOBENCH_BUILD_BENCHMARKS=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     run_ctest "$repo/build-sanitize" sanitize -E "$SANITIZE_EXCLUDE"
 
   echo "== fuzzing: each target for ${fuzz_seconds} s"
-  bash "$repo/scripts/build.sh" "$repo/build-fuzz" -DCMAKE_CXX_COMPILER=clang++ -DSTOBENCH_FUZZ=ON \
-    -DSTOBENCH_BUILD_TESTS=OFF -DSTOBENCH_BUILD_BENCHMARKS=OFF -- scenario_fuzzer table_fuzzer log_csv_fuzzer
   for corpus in "$repo"/tests/fuzz/corpus/*/; do
     target="$(basename "$corpus")_fuzzer"
     work="$log_dir/corpus-$target"
-    artifacts="$repo/build-fuzz/artifacts"  # kept: a crashing input is the regression test to write
+    artifacts="$repo/build-sanitize/artifacts"  # kept: a crashing input is the regression test to write
     mkdir -p "$work" "$artifacts"
     cp "$corpus"/* "$work"/
-    if "$repo/build-fuzz/tests/fuzz/$target" "$work" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+    if "$repo/build-sanitize/tests/fuzz/$target" "$work" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
          -artifact_prefix="$artifacts/$target-" -print_final_stats=1 >"$log_dir/$target.log" 2>&1; then
       echo "fuzz: $target ran ${fuzz_seconds} s with no crash ($(grep -m1 -Eo 'stat::number_of_executed_units: *[0-9]+' "$log_dir/$target.log" | grep -Eo '[0-9]+') inputs)"
       passed=$((passed + 1))
@@ -77,7 +101,10 @@ if [ "$quick" -eq 0 ]; then
       failed=$((failed + 1))
     fi
   done
+  end_stage
 fi
 
+echo "== stage times"
+printf '  %s\n' "${stage_times[@]}"
 echo "tests: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

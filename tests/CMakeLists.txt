@@ -4,15 +4,30 @@ include(GoogleTest)
 add_library(test_support STATIC support/allocation_counter.cc support/run_command.cc)
 target_link_libraries(test_support PUBLIC stobench_options)
 
+# What every test binary compiles and links with; the definitions are the same for all, so they
+# share one precompiled header (with GoogleTest's).
+function(stobench_test_settings target)
+  target_link_libraries(${target} PRIVATE bench_experiments bench_tuning bench_identification bench_timing_report
+                        test_support GTest::gtest ${ARGN})
+  target_compile_definitions(${target} PRIVATE
+    STOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STOBENCH_BINARY="$<TARGET_FILE:stobench>"
+    STOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endfunction()
+
+if(STOBENCH_PCH)
+  add_library(stobench_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cc)
+  stobench_test_settings(stobench_test_pch)
+  target_precompile_headers(stobench_test_pch PRIVATE ${STOBENCH_PCH_HEADERS} <gtest/gtest.h>)
+endif()
+
 # stobench_add_test(NAME source.cc... [LIBS lib...]): one GoogleTest binary, its tests registered
 # with ctest one by one.
 function(stobench_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE bench_experiments bench_tuning bench_identification bench_timing_report test_support GTest::gtest GTest::gtest_main ${ARG_LIBS})
-  target_compile_definitions(${name} PRIVATE
-    STOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    STOBENCH_BINARY="$<TARGET_FILE:stobench>")
+  stobench_test_settings(${name} GTest::gtest_main ${ARG_LIBS})
+  stobench_use_pch(FROM stobench_test_pch ${name})
   add_dependencies(${name} stobench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
@@ -27,11 +42,9 @@ stobench_add_test(study_runner_test bench/study/study_runner_test.cc)
 stobench_add_test(super_twisting_step_test estimators/super_twisting_step_test.cc)
 stobench_add_test(discretization_study_test bench/experiments/discretization_study_test.cc)
 stobench_add_test(log_csv_test identification/log_csv_test.cc LIBS identification)
-target_compile_definitions(log_csv_test PRIVATE STOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stobench_add_test(friction_identification_test identification/friction_identification_test.cc LIBS identification)
 stobench_add_test(identify_commands_test bench/cli/identify_commands_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/identify_commands.cc
                   LIBS bench_identification CLI11::CLI11)
-target_compile_definitions(identify_commands_test PRIVATE STOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 stobench_add_test(identification_source_test bench/identification/identification_source_test.cc LIBS bench_identification)
 stobench_add_test(identification_logs_test bench/identification/identification_logs_test.cc LIBS bench_identification)
 stobench_add_test(identification_workflow_test bench/identification/identification_workflow_test.cc)
@@ -56,3 +69,8 @@ stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
+
+# The rooms' include direction (docs/architecture.md), checked on every include of the tree.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME IncludeDirection.EveryIncludeFollowsTheRoomTable
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_direction_test.py ${PROJECT_SOURCE_DIR})

@@ -14,6 +14,10 @@ struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Where a command writes when no --out is given: a working directory under the current one,
+/// never the published results/ (which only scripts/demo.sh writes, with explicit --out).
+inline constexpr const char* kDefaultOutputRoot = "stobench-out";
+
 /// paper, theorem2: the paper's example (Section 4) and the δ sweep of Theorem 2.
 void add_paper_commands(CLI::App& app);
 

@@ -19,7 +19,7 @@ struct DiscretizationOptions {
   std::vector<std::string> schemes{"explicit_euler", "semi_implicit", "implicit"};
   std::vector<double> deltas{1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2};
   double timing_seconds = 0.05;
-  std::string out = "results/discretizations";
+  std::string out = std::string(kDefaultOutputRoot) + "/discretizations";
 };
 
 void print_study(const DiscretizationStudy& study, const PaperExampleConfig& config) {

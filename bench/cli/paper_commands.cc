@@ -124,14 +124,14 @@ void run_theorem2(const PaperExampleConfig& config, const std::vector<double>& d
 struct PaperOptions {
   PaperExampleConfig config;
   std::string estimators = "all";
-  std::string out = "results/paper_example";
+  std::string out = std::string(kDefaultOutputRoot) + "/paper_example";
   int trace_stride = 10;
 };
 
 struct Theorem2Options {
   PaperExampleConfig config;
   std::vector<double> deltas{1e-3, 3e-4, 1e-4, 3e-5, 1e-5};
-  std::string out = "results/theorem2";
+  std::string out = std::string(kDefaultOutputRoot) + "/theorem2";
 };
 
 }  // namespace

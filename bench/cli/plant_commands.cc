@@ -125,7 +125,7 @@ void run_stick_slip(const StickSlipConfig& c, const std::string& out_dir) {
 
 struct StickSlipOptions {
   StickSlipConfig config;
-  std::string out = "results/stick_slip";
+  std::string out = std::string(kDefaultOutputRoot) + "/stick_slip";
 };
 
 }  // namespace

@@ -27,7 +27,7 @@ extern "C" void on_interrupt(int) { interrupt_requested = true; }
 
 struct RunOptions {
   std::string scenario;
-  std::string out = "results";
+  std::string out = kDefaultOutputRoot;
   int threads = 0;
   std::string shard = "0/1";
   bool quiet = false;

@@ -8,11 +8,15 @@ add_custom_target(stobench_git_commit
   BYPRODUCTS ${STOBENCH_GIT_COMMIT_SOURCE}
   COMMENT "Recording the git commit for result provenance")
 
+# The compiler and flags, written into a source rather than passed as definitions, so every
+# target compiles with the same definitions and can share one precompiled header.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
-add_library(bench_io json_reader.cc progress_bar.cc provenance.cc ${STOBENCH_GIT_COMMIT_SOURCE})
+set(STOBENCH_BUILD_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off" STOBENCH_BUILD_FLAGS)
+configure_file(build_info.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
+
+add_library(bench_io json_reader.cc progress_bar.cc provenance.cc ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
+            ${STOBENCH_GIT_COMMIT_SOURCE})
 add_dependencies(bench_io stobench_git_commit)
 target_link_libraries(bench_io PUBLIC estimators)
-target_compile_definitions(bench_io PRIVATE
-  STOBENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  STOBENCH_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off"
-  STOBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+stobench_use_pch(FROM stobench_pch bench_io)

@@ -12,10 +12,6 @@
 
 namespace stobench {
 
-const char* build_compiler() { return STOBENCH_COMPILER; }
-const char* build_flags() { return STOBENCH_CXX_FLAGS; }
-const char* build_type() { return STOBENCH_BUILD_TYPE; }
-
 namespace {
 
 std::string cpu_model() {

@@ -39,7 +39,12 @@ class StepCost : public benchmark::Fixture {
     state.counters["n"] = kDim;
     state.counters["steps"] = steps;
     state.counters["steps_per_second"] = benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
-    if (*Case::kFloor) state.SetLabel(std::string("floor=StepCost/") + Case::kFloor);
+    if (*Case::kFloor) {
+      // Appended, not operator+ on a temporary: g++ 12 warns falsely (-Warray-bounds) on that.
+      std::string label = "floor=StepCost/";
+      label += Case::kFloor;
+      state.SetLabel(label);
+    }
   }
 
  private:

@@ -3,6 +3,7 @@ function(stobench_add_fuzzer name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE bench_study ${ARGN})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  stobench_use_pch(FROM stobench_pch ${name})
 endfunction()
 
 stobench_add_fuzzer(scenario_fuzzer scenario_fuzzer.cc)
