@@ -212,6 +212,15 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
     c.position_band = metrics.positive_number("position_band", c.position_band);
     c.velocity_band = metrics.positive_number("velocity_band", c.velocity_band);
     c.min_dwell = metrics.non_negative_number("min_dwell", c.min_dwell);
+    if (metrics.has("accuracy_window_start")) {
+      const double start = metrics.non_negative_number("accuracy_window_start", 0.0);
+      if (start >= c.sampling.duration) {
+        throw JsonInputError(metrics.child_path("accuracy_window_start"), "expected a time before the duration " +
+                                                                              describe_value(c.sampling.duration) +
+                                                                              ", got " + describe_value(start));
+      }
+      c.accuracy_window_start = start;
+    }
     metrics.finish();
   }
 

@@ -42,6 +42,8 @@ struct CaseSpec {
   double position_band = 1e-6;
   double velocity_band = 5e-3;
   double min_dwell = 0.0;  ///< converged = in the band for at least this long at the end; default 10 % of the run
+  /// When set, every outcome also has its max errors over [this, duration] (bench/study/cell_runner.h).
+  std::optional<double> accuracy_window_start;
 };
 
 /// Reads one grid point's scenario (no "sweep"); errors are JsonInputErrors with their paths.

@@ -32,6 +32,7 @@ EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, 
                             .max_after_convergence = kNaN,
                             .rms_after_convergence = kNaN};
   }
+  if (c.accuracy_window_start) out.max_position_error_in_window = out.max_velocity_error_in_window = kNaN;
   out.chattering = kNaN;
   out.steps = static_cast<long>(steps);
   out.ns_per_step = elapsed_ns / static_cast<double>(steps);
@@ -69,8 +70,7 @@ EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const st
   }
   EstimatorOutcome out;
   out.label = spec.label;
-  out.position = compute_error_metrics(t, e1, c.position_band, c.min_dwell);
-  out.velocity = compute_error_metrics(t, e2, c.velocity_band, c.min_dwell);
+  set_error_metrics(c, t, e1, e2, out);
   std::size_t from = 0;
   if (out.velocity.convergence_time) {
     from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *out.velocity.convergence_time) - t.begin());
@@ -105,6 +105,30 @@ Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) 
   Estimate<N> x;
   if (spec.initial_estimate == "measured") x.q = first.y;
   return x;
+}
+
+/// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
+/// estimators' model only, not on the plant, so the plants of one model family
+/// (bench/registry/plant_registry.h) share its instantiations.
+template <NominalModel Model>
+EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, AnyEstimator<Model>& estimator,
+                                const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace) {
+  constexpr int N = Model::kDim;
+  using Clock = std::chrono::steady_clock;
+  return std::visit(
+      [&](auto& e) {
+        const std::vector<Sample<N>>& samples = *run.samples;
+        std::vector<Estimate<N>>& estimates = workspace.buffers<TypedBuffers<N>>().estimates;
+        estimates.resize(samples.size());
+        e.reset(initial_estimate(spec, samples.front()));
+        const auto start = Clock::now();
+        for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
+        const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+        EstimatorOutcome out = evaluate<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
+        out.rejected_measurements = e.rejected_measurements();
+        return out;
+      },
+      estimator);
 }
 
 template <class Plant, class Controller>
@@ -149,29 +173,23 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
     // An estimator that fails at run time (the implicit scheme's fixed point, say) stops the
     // study with its message, prefixed by its place in the scenario.
     try {
-      std::visit(
-          [&](auto& e) {
-            if (shared) {
-              const std::vector<Sample<N>>& samples = *shared->samples;
-              std::vector<Estimate<N>>& estimates = buffers.estimates;
-              estimates.resize(samples.size());
-              e.reset(initial_estimate(spec, samples.front()));
-              const auto start = Clock::now();
-              for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
-              const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-              cell.estimators.push_back(evaluate<N>(spec, c, samples, *shared->truth, estimates, ns, workspace));
-              cell.estimators.back().rejected_measurements = e.rejected_measurements();
-            } else {
+      if (shared) {
+        cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace));
+      } else {
+        cell.estimators.push_back(std::visit(
+            [&](auto& e) {
               Estimate<N> xhat0;
               if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
               const auto start = Clock::now();
               SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-              cell.estimators.push_back(evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace));
-              cell.estimators.back().rejected_measurements = e.rejected_measurements();
-            }
-          },
-          estimator);
+              EstimatorOutcome out = evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
+              out.rejected_measurements = e.rejected_measurements();
+              return out;
+            },
+            estimator));
+      }
+      cell.estimators.back().params = estimator_params(estimator);
     } catch (const JsonInputError&) {
       throw;
     } catch (const std::invalid_argument& error) {
@@ -182,6 +200,16 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
 }
 
 }  // namespace
+
+void set_error_metrics(const CaseSpec& c, std::span<const double> t, std::span<const double> e1,
+                       std::span<const double> e2, EstimatorOutcome& out) {
+  out.position = compute_error_metrics(t, e1, c.position_band, c.min_dwell);
+  out.velocity = compute_error_metrics(t, e2, c.velocity_band, c.min_dwell);
+  if (c.accuracy_window_start) {
+    out.max_position_error_in_window = max_error_from(t, e1, *c.accuracy_window_start);
+    out.max_velocity_error_in_window = max_error_from(t, e2, *c.accuracy_window_start);
+  }
+}
 
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
   return total_variation_ratio_of(
@@ -230,14 +258,20 @@ ErrorMetrics metrics_from_json(const nlohmann::json& j, const std::string& path)
 nlohmann::json to_json(const CellResult& cell) {
   nlohmann::json estimators = nlohmann::json::array();
   for (const EstimatorOutcome& e : cell.estimators) {
-    estimators.push_back({{"label", e.label},
-                          {"position", to_json(e.position)},
-                          {"velocity", to_json(e.velocity)},
-                          {"chattering", number_or_null(e.chattering)},
-                          {"steps", e.steps},
-                          {"rejected_measurements", e.rejected_measurements},
-                          {"diverged", e.diverged},
-                          {"ns_per_step", e.ns_per_step}});
+    nlohmann::json o = {{"label", e.label},
+                        {"position", to_json(e.position)},
+                        {"velocity", to_json(e.velocity)},
+                        {"chattering", number_or_null(e.chattering)},
+                        {"steps", e.steps},
+                        {"rejected_measurements", e.rejected_measurements},
+                        {"diverged", e.diverged},
+                        {"ns_per_step", e.ns_per_step}};
+    // Only in the cells of a case that asks for them, so the other cells stay as they were.
+    if (e.max_position_error_in_window)
+      o["max_position_error_in_window"] = number_or_null(*e.max_position_error_in_window);
+    if (e.max_velocity_error_in_window)
+      o["max_velocity_error_in_window"] = number_or_null(*e.max_velocity_error_in_window);
+    estimators.push_back(std::move(o));
   }
   return {
       {"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
@@ -260,6 +294,10 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     o.position = metrics_from_json(e.required("position"), e.child_path("position"));
     o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
     o.chattering = number_or_nan(e.required("chattering"), e.child_path("chattering"));
+    for (auto [key, field] : {std::pair{"max_position_error_in_window", &o.max_position_error_in_window},
+                              std::pair{"max_velocity_error_in_window", &o.max_velocity_error_in_window}}) {
+      if (const nlohmann::json* v = e.optional(key)) *field = number_or_nan(*v, e.child_path(key));
+    }
     o.steps = e.integer("steps", 0, 0, 1L << 40);
     o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);
     o.diverged = e.boolean("diverged", false);

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,8 +17,15 @@ namespace stobench {
 
 struct EstimatorOutcome {
   std::string label;
+  /// The estimator's resolved parameters (its params(): gains, δ, scheme, model); not written to the cell
+  /// files, whose scenario names them.
+  nlohmann::json params;
   ErrorMetrics position;  ///< of max_j |q_j − q̂_j|
   ErrorMetrics velocity;  ///< of max_j |q̇_j − q̂̇_j|
+  /// max e1, max e2 over [CaseSpec::accuracy_window_start, duration] (the accuracy of Theorem 2), when the case
+  /// sets that start; NaN when diverged.
+  std::optional<double> max_position_error_in_window;
+  std::optional<double> max_velocity_error_in_window;
   /// Total variation of q̂̇ over that of q̇, from the velocity convergence time on (the whole run
   /// if it never converged): 1 is a smooth estimate, larger values are chattering.
   double chattering = 0.0;
@@ -40,6 +49,11 @@ struct CellResult {
 /// the result is the same without them, only slower (bench/study/cell_workspace.h).
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
                     TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
+
+/// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
+/// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.
+void set_error_metrics(const CaseSpec& spec, std::span<const double> t, std::span<const double> e1,
+                       std::span<const double> e2, EstimatorOutcome& out);
 
 /// The chattering measure of EstimatorOutcome on one coordinate's signals, from index `from`.
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from);
