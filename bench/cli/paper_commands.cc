@@ -74,14 +74,14 @@ std::string seconds_or_never(const ErrorMetrics& m) {
 
 /// The side-by-side table: per estimator and error, the convergence time into its band, the
 /// peak over the run, and the RMS and max after convergence.
-void print_comparison(const std::vector<EstimatorSummary>& rows) {
+void print_comparison(const std::vector<EstimatorOutcome>& rows) {
   if (rows.empty()) return;
   std::printf("\nestimators side by side on the same samples (position band %g rad, velocity band %g rad/s)\n",
               rows.front().position.band, rows.front().velocity.band);
   std::printf("  %-15s | %9s %10s %10s %10s | %9s %10s %10s %10s\n", "estimator", "e1 conv s", "peak", "rms after",
               "max after", "e2 conv s", "peak", "rms after", "max after");
-  for (const EstimatorSummary& r : rows) {
-    std::printf("  %-15s | %9s %10.3g %10.3g %10.3g | %9s %10.3g %10.3g %10.3g\n", r.name.c_str(),
+  for (const EstimatorOutcome& r : rows) {
+    std::printf("  %-15s | %9s %10.3g %10.3g %10.3g | %9s %10.3g %10.3g %10.3g\n", r.label.c_str(),
                 seconds_or_never(r.position).c_str(), r.position.peak, r.position.rms_after_convergence,
                 r.position.max_after_convergence, seconds_or_never(r.velocity).c_str(), r.velocity.peak,
                 r.velocity.rms_after_convergence, r.velocity.max_after_convergence);
@@ -92,11 +92,11 @@ void run_paper(const PaperExampleConfig& config, const std::string& out_dir, int
   const PaperExampleRun run = run_paper_example(config);
   const PaperExampleSummary summary = summarize(config, run);
   print_paper_summary(summary);
-  const std::vector<EstimatorSummary> comparison = compare_estimators(config, run);
+  const std::vector<EstimatorOutcome> comparison = compare_estimators(config);
   print_comparison(comparison);
   nlohmann::json results = to_json(summary);
   results["estimators"] = nlohmann::json::array();
-  for (const EstimatorSummary& row : comparison) results["estimators"].push_back(to_json(row));
+  for (const EstimatorOutcome& row : comparison) results["estimators"].push_back(comparison_row_to_json(row));
   const std::filesystem::path dir(out_dir);
   write_file_atomically((dir / "summary.json").string(),
                         document("paper_example", config.describe(), results).dump(2) + "\n");

@@ -36,10 +36,10 @@ class RecordingObserver : public StepsBySample<RecordingObserver, 1> {
   std::vector<double>& injection_;
 };
 
-/// The observer's model in the paper's example: input, gravity and viscous terms, no Coulomb.
-PaperModel paper_observer_model() {
-  return PaperModel(Pendulum::paper(), NominalTerms{.gravity = true, .viscous_friction = true, .dry_friction = false});
-}
+/// The terms of the observer's model in the paper's example: input, gravity and viscous terms, no Coulomb.
+constexpr NominalTerms kPaperObserverTerms{.gravity = true, .viscous_friction = true, .dry_friction = false};
+
+PaperModel paper_observer_model() { return PaperModel(Pendulum::paper(), kPaperObserverTerms); }
 
 Estimate<1> initial_state() {
   Estimate<1> x0;
@@ -51,22 +51,6 @@ Estimate<1> observer_start(const PaperExampleConfig& config) {
   Estimate<1> xhat0;
   if (config.observer_start == ObserverStart::kMeasuredPosition) xhat0.q = initial_state().q;
   return xhat0;
-}
-
-/// The error metrics of one estimate sequence against the truth.
-EstimatorSummary error_summary(const PaperExampleConfig& config, const PaperExampleRun& run,
-                               const std::vector<Estimate<1>>& estimate) {
-  std::vector<double> e1(run.t.size()), e2(run.t.size());
-  for (std::size_t k = 0; k < run.t.size(); ++k) {
-    e1[k] = std::abs(run.truth[k].q[0] - estimate[k].q[0]);
-    e2[k] = std::abs(run.truth[k].qdot[0] - estimate[k].qdot[0]);
-  }
-  EstimatorSummary s;
-  s.position = compute_error_metrics(run.t, e1, config.position_band);
-  s.velocity = compute_error_metrics(run.t, e2, config.velocity_band);
-  s.max_position_error_in_window = max_error_from(run.t, e1, config.accuracy_window_start);
-  s.max_velocity_error_in_window = max_error_from(run.t, e2, config.accuracy_window_start);
-  return s;
 }
 
 }  // namespace
@@ -161,11 +145,18 @@ PaperExampleSummary summarize(const PaperExampleConfig& config, const PaperExamp
     s.max_friction_term =
         std::max(s.max_friction_term, std::abs(plant.joint_friction.force(x.qdot[0])) / plant.inertia);
   }
-  const EstimatorSummary errors = error_summary(config, run, run.estimate);
+  // The metrics of the comparison's rows (the cell runner's), on this run's errors.
+  std::vector<double> e1(run.t.size()), e2(run.t.size());
+  for (std::size_t k = 0; k < run.t.size(); ++k) {
+    e1[k] = std::abs(run.truth[k].q[0] - run.estimate[k].q[0]);
+    e2[k] = std::abs(run.truth[k].qdot[0] - run.estimate[k].qdot[0]);
+  }
+  EstimatorOutcome errors;
+  set_error_metrics(paper_case(config), run.t, e1, e2, errors);
   s.position = errors.position;
   s.velocity = errors.velocity;
-  s.max_position_error_in_window = errors.max_position_error_in_window;
-  s.max_velocity_error_in_window = errors.max_velocity_error_in_window;
+  s.max_position_error_in_window = *errors.max_position_error_in_window;
+  s.max_velocity_error_in_window = *errors.max_velocity_error_in_window;
   s.gain_check = check_condition5(config.alpha, config.lambda, config.f_plus, config.q);
   s.lambda_infimum = config.alpha > config.f_plus ? condition5_lambda_infimum(config.alpha, config.f_plus)
                                                   : std::numeric_limits<double>::infinity();
@@ -188,32 +179,57 @@ ScenarioKnowledge paper_knowledge(const PaperExampleConfig& config) {
           .condition5_q = config.q};
 }
 
-std::vector<EstimatorSummary> compare_estimators(const PaperExampleConfig& config, const PaperExampleRun& run) {
+CaseSpec paper_case(const PaperExampleConfig& config) {
+  config.validate();
   const ScenarioKnowledge knowledge = paper_knowledge(config);
-  std::vector<EstimatorSummary> out;
+  const Estimate<1> x0 = initial_state();
+  CaseSpec c;
+  // The registry's defaults of these types are the paper's: Pendulum::paper() and TwistingController's
+  // r1 = 2, r2 = 1, θd = sin t.
+  c.plant = {{"type", "pendulum"}};
+  c.plant_path = "paper_example.plant";
+  c.q0 = {x0.q[0]};
+  c.qdot0 = {x0.qdot[0]};
+  c.initial_state_path = "paper_example.initial_state";
+  c.controller = {{"type", "twisting"}};
+  c.controller_path = "paper_example.controller";
+  c.feedback = config.feedback;
+  c.sampling = SamplingOptions{config.delta, config.duration, config.truth};
+  c.position_band = config.position_band;
+  c.velocity_band = config.velocity_band;
+  c.min_dwell = 0.0;
+  c.accuracy_window_start = config.accuracy_window_start;
   for (std::size_t i = 0; i < config.estimators.size(); ++i) {
     const std::string& name = config.estimators[i];
-    // The super-twisting observer keeps the paper's gains; every other estimator its rule's.
-    const nlohmann::json params = name == "super_twisting"
-                                      ? nlohmann::json{{"alpha", config.alpha}, {"lambda", config.lambda}}
-                                      : tuned_params(name, knowledge);
-    AnyEstimator<PaperModel> estimator = make_estimator(name, params, paper_observer_model(), config.delta,
-                                                        "paper_example.estimators[" + std::to_string(i) + "]");
-    EstimatorSummary s = error_summary(config, run, run_estimator(estimator, run.samples, observer_start(config)));
-    s.name = name;
-    s.params = estimator_params(estimator);
-    out.push_back(std::move(s));
+    EstimatorSpec e;
+    e.name = name;
+    e.label = name;
+    // The super-twisting observer keeps the paper's gains and scheme; every other estimator its rule's.
+    e.params = name == "super_twisting"
+                   ? nlohmann::json{{"alpha", config.alpha},
+                                    {"lambda", config.lambda},
+                                    {"discretization", std::string(discretization_name(config.discretization))},
+                                    {"injection_time_constant", config.injection_time_constant}}
+                   : tuned_params(name, knowledge);
+    e.model_terms = kPaperObserverTerms;
+    e.initial_estimate = config.observer_start == ObserverStart::kMeasuredPosition ? "measured" : "zero";
+    e.path = "paper_example.estimators[" + std::to_string(i) + "]";
+    c.estimators.push_back(std::move(e));
   }
-  return out;
+  return c;
 }
 
-nlohmann::json to_json(const EstimatorSummary& s) {
-  return {{"name", s.name},
-          {"params", s.params},
-          {"position_error", to_json(s.position)},
-          {"velocity_error", to_json(s.velocity)},
-          {"max_position_error_in_window", s.max_position_error_in_window},
-          {"max_velocity_error_in_window", s.max_velocity_error_in_window}};
+std::vector<EstimatorOutcome> compare_estimators(const PaperExampleConfig& config) {
+  return run_cell(paper_case(config), 0, 0, 1).estimators;
+}
+
+nlohmann::json comparison_row_to_json(const EstimatorOutcome& row) {
+  return {{"name", row.label},
+          {"params", row.params},
+          {"position_error", to_json(row.position)},
+          {"velocity_error", to_json(row.velocity)},
+          {"max_position_error_in_window", *row.max_position_error_in_window},
+          {"max_velocity_error_in_window", *row.max_velocity_error_in_window}};
 }
 
 nlohmann::json to_json(const PaperExampleSummary& s) {

@@ -17,6 +17,8 @@
 
 #include "bench/metrics/error_metrics.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 #include "estimators/gain_design.h"
 #include "estimators/super_twisting_observer.h"
 #include "estimators/tuning_rules.h"
@@ -75,16 +77,6 @@ struct PaperExampleSummary {
   double lambda_infimum = 0.0;     ///< the λ bound of (5) as q → 0: no q in (0,1) admits a smaller λ
 };
 
-/// The metrics of one estimator's errors against the truth of a run.
-struct EstimatorSummary {
-  std::string name;
-  nlohmann::json params;
-  ErrorMetrics position;                      ///< e1 = θ − x̂1
-  ErrorMetrics velocity;                      ///< e2 = θ̇ − x̂2
-  double max_position_error_in_window = 0.0;  ///< max |e1| over [accuracy_window_start, duration]
-  double max_velocity_error_in_window = 0.0;
-};
-
 PaperExampleRun run_paper_example(const PaperExampleConfig& config);
 
 /// What the tuning rules may know of the paper's example: δ, no noise, f+, the bound on |θ̈|
@@ -92,10 +84,19 @@ PaperExampleRun run_paper_example(const PaperExampleConfig& config);
 /// initial errors (x̂(0) = 0 against θ(0) = π/4; the reference's velocity amplitude, 1 rad/s).
 ScenarioKnowledge paper_knowledge(const PaperExampleConfig& config);
 
-/// Runs every estimator of config.estimators over run.samples from the observer's start and
-/// returns their metrics, in the order named.
-std::vector<EstimatorSummary> compare_estimators(const PaperExampleConfig& config, const PaperExampleRun& run);
-nlohmann::json to_json(const EstimatorSummary& summary);
+/// The paper's example as a study's case (bench/study/case_spec.h): the paper's pendulum and twisting
+/// controller, the config's δ, duration, truth integration, feedback, bands and accuracy window (no dwell:
+/// converged = in the band to the end), and config.estimators in order, labelled by name, each on the
+/// paper's observer model from the observer's start: super_twisting with the config's α, λ, discretization
+/// and injection time constant, every other one with its rule's params from paper_knowledge(config).
+CaseSpec paper_case(const PaperExampleConfig& config);
+
+/// The estimators of config.estimators side by side on the paper's example: run_cell of paper_case(config),
+/// so the paper's table and a study's cell are one computation. In the order named; noise-free, so the
+/// cell's seed is immaterial.
+std::vector<EstimatorOutcome> compare_estimators(const PaperExampleConfig& config);
+/// One row of summary.json's "estimators" table.
+nlohmann::json comparison_row_to_json(const EstimatorOutcome& row);
 PaperExampleSummary summarize(const PaperExampleConfig& config, const PaperExampleRun& run);
 nlohmann::json to_json(const PaperExampleSummary& summary);
 

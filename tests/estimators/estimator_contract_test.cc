@@ -156,13 +156,12 @@ TYPED_TEST(EstimatorContract, ConvergesOnThePapersExample) {
   // The accuracy the issue asks of the super-twisting observer on the paper's example
   // (noise-free, δ = 1e-5): after t = 0.5 s, |e1| < 1e-6 rad and |e2| < 5e-3 rad/s. Every
   // estimator, tuned by its rule (tuning_rules.h), must reach the same band.
-  const PaperExampleRun& run = paper_run();
   PaperExampleConfig config;
   config.estimators = {TypeParam::name};
-  const std::vector<EstimatorSummary> s = compare_estimators(config, run);
+  const std::vector<EstimatorOutcome> s = compare_estimators(config);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_LT(s[0].max_position_error_in_window, 1e-6);
-  EXPECT_LT(s[0].max_velocity_error_in_window, 5e-3);
+  EXPECT_LT(s[0].max_position_error_in_window.value(), 1e-6);
+  EXPECT_LT(s[0].max_velocity_error_in_window.value(), 5e-3);
   EXPECT_TRUE(s[0].velocity.convergence_time.has_value());
   EXPECT_TRUE(std::isfinite(s[0].velocity.peak));
 }

@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 #include "bench/experiments/theorem2_sweep.h"
+#include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 
 namespace stobench {
 namespace {
@@ -80,6 +84,43 @@ TEST(PaperExample, PaperGainsDoNotSatisfyCondition5) {
   const PaperExampleSummary s = summarize(config, run_paper_example(config));
   EXPECT_FALSE(s.gain_check.satisfied);
   EXPECT_GT(s.lambda_infimum, 30.0);
+}
+
+TEST(PaperExample, ComparisonRowsAreTheStudysCells) {
+  // The paper's side-by-side table and the study bench/scenarios/paper_example.json are one
+  // computation: each row is, bit for bit, the cell of the scenario file's case (its plant,
+  // controller, initial state and bands) for the same estimator and params.
+  PaperExampleConfig config;
+  config.delta = 1e-4;
+  config.duration = 0.6;
+  config.accuracy_window_start = 0.3;
+  config.estimators = {"super_twisting", "luenberger", "ekf_friction", "levant"};
+  const CaseSpec paper = paper_case(config);
+  const std::vector<EstimatorOutcome> rows = compare_estimators(config);
+
+  const std::filesystem::path file = std::filesystem::path(STOBENCH_SOURCE_DIR) / "bench/scenarios/paper_example.json";
+  std::ifstream in(file);
+  nlohmann::json scenario = nlohmann::json::parse(in);
+  scenario["sampling"] = {{"delta", config.delta}, {"duration", config.duration}};
+  scenario["metrics"]["min_dwell"] = 0.0;
+  scenario["metrics"]["accuracy_window_start"] = config.accuracy_window_start;
+  scenario["estimators"] = nlohmann::json::array();
+  for (const EstimatorSpec& e : paper.estimators)
+    scenario["estimators"].push_back({{"name", e.name}, {"params", e.params}});
+  const CellResult study = run_cell(parse_case(scenario, file.string()), 0, 0, 1);
+
+  ASSERT_EQ(rows.size(), config.estimators.size());
+  ASSERT_EQ(study.estimators.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    SCOPED_TRACE(rows[i].label);
+    EXPECT_EQ(rows[i].params, study.estimators[i].params);
+    ASSERT_TRUE(rows[i].max_velocity_error_in_window.has_value());
+    CellResult one;
+    one.estimators = {rows[i], study.estimators[i]};
+    for (EstimatorOutcome& o : one.estimators) o.ns_per_step = 0.0;  // measured, not reproducible
+    const nlohmann::json j = to_json(one)["estimators"];
+    EXPECT_EQ(j[0], j[1]);
+  }
 }
 
 TEST(PaperExample, RejectsBadParameters) {
