@@ -104,9 +104,15 @@ TEST(PaperExample, ComparisonRowsAreTheStudysCells) {
   scenario["sampling"] = {{"delta", config.delta}, {"duration", config.duration}};
   scenario["metrics"]["min_dwell"] = 0.0;
   scenario["metrics"]["accuracy_window_start"] = config.accuracy_window_start;
+  // The super-twisting observer at the scenario file's gains (the paper's), every other estimator at the
+  // params the paper's case resolved from its rules.
+  const nlohmann::json paper_gains = scenario["estimators"][0]["params"];
+  ASSERT_EQ(scenario["estimators"][0]["name"], "super_twisting");
   scenario["estimators"] = nlohmann::json::array();
-  for (const EstimatorSpec& e : paper.estimators)
-    scenario["estimators"].push_back({{"name", e.name}, {"params", e.params}});
+  for (const EstimatorSpec& e : paper.estimators) {
+    scenario["estimators"].push_back(
+        {{"name", e.name}, {"params", e.name == "super_twisting" ? paper_gains : e.params}});
+  }
   const CellResult study = run_cell(parse_case(scenario, file.string()), 0, 0, 1);
 
   ASSERT_EQ(rows.size(), config.estimators.size());
