@@ -146,5 +146,22 @@ TEST(PaperExample, RejectsBadParameters) {
   EXPECT_THROW(run_paper_example(c), std::invalid_argument);
 }
 
+TEST(PaperExample, ComparisonKeepsTheSuperTwistingSummary) {
+  // The side-by-side row of super_twisting is the paper example's own observer: same metrics.
+  PaperExampleConfig config;
+  config.delta = 1e-4;
+  config.duration = 0.6;
+  config.estimators = {"levant", "super_twisting"};
+  const PaperExampleRun run = run_paper_example(config);
+  const PaperExampleSummary summary = summarize(config, run);
+  const std::vector<EstimatorOutcome> rows = compare_estimators(config);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].label, "levant");
+  EXPECT_EQ(rows[1].label, "super_twisting");
+  EXPECT_EQ(rows[1].velocity.peak, summary.velocity.peak);
+  EXPECT_EQ(rows[1].max_velocity_error_in_window, summary.max_velocity_error_in_window);
+  EXPECT_EQ(comparison_row_to_json(rows[1])["velocity_error"], to_json(summary)["velocity_error"]);
+}
+
 }  // namespace
 }  // namespace stobench

@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "bench/experiments/paper_example.h"
+#include "estimators/tuning_rules.h"
 #include "plants/nominal_model.h"
 #include "plants/pendulum.h"
 
@@ -15,6 +15,18 @@ namespace {
 using Model = PlantNominalModel<Pendulum>;
 
 Model model() { return Model(Pendulum::paper(), NominalTerms{}); }
+
+/// What a rule may know of the paper's example (bench/experiments/paper_example.h has the
+/// derivation): δ, no noise, f+ = 17, the bound on |θ̈|, x̂(0) = 0 against θ(0) = π/4.
+ScenarioKnowledge paper_like_knowledge() {
+  return {.delta = 1e-5,
+          .noise_std = 0.0,
+          .f_plus = 17.0,
+          .acceleration_bound = 82.886,
+          .initial_position_spread = 0.7853981633974483,
+          .initial_velocity_spread = 1.0,
+          .condition5_q = 0.1};
+}
 
 std::string error_of(const auto& f) {
   try {
@@ -26,7 +38,7 @@ std::string error_of(const auto& f) {
 }
 
 TEST(EstimatorSet, EveryNameIsBuiltFromItsTunedParameters) {
-  const ScenarioKnowledge k = paper_knowledge(PaperExampleConfig{});
+  const ScenarioKnowledge k = paper_like_knowledge();
   std::set<std::string> seen;
   for (std::string_view name : estimator_names()) {
     EXPECT_TRUE(seen.insert(std::string(name)).second) << name << " listed twice";
@@ -86,7 +98,7 @@ TEST(EstimatorSet, ParsesEstimatorLists) {
 
 TEST(EstimatorSet, TypeErasureChangesNothing) {
   // Running through the variant gives bit for bit what the concrete type gives.
-  const ScenarioKnowledge k = paper_knowledge(PaperExampleConfig{});
+  const ScenarioKnowledge k = paper_like_knowledge();
   AnyEstimator<Model> erased = make_estimator("ekf_friction", tuned_params("ekf_friction", k), model(), 1e-4, "x");
   auto concrete = std::get<ExtendedKalmanFilter<Model, true>>(erased);
   std::vector<Sample<1>> samples;
@@ -98,23 +110,6 @@ TEST(EstimatorSet, TypeErasureChangesNothing) {
     ASSERT_EQ(out[i].q[0], x.q[0]);
     ASSERT_EQ(out[i].qdot[0], x.qdot[0]);
   }
-}
-
-TEST(EstimatorSet, PaperComparisonKeepsTheSuperTwistingSummary) {
-  // The side-by-side row of super_twisting is the paper example's own observer: same metrics.
-  PaperExampleConfig config;
-  config.delta = 1e-4;
-  config.duration = 0.6;
-  config.estimators = {"levant", "super_twisting"};
-  const PaperExampleRun run = run_paper_example(config);
-  const PaperExampleSummary summary = summarize(config, run);
-  const std::vector<EstimatorOutcome> rows = compare_estimators(config);
-  ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0].label, "levant");
-  EXPECT_EQ(rows[1].label, "super_twisting");
-  EXPECT_EQ(rows[1].velocity.peak, summary.velocity.peak);
-  EXPECT_EQ(rows[1].max_velocity_error_in_window, summary.max_velocity_error_in_window);
-  EXPECT_EQ(comparison_row_to_json(rows[1])["velocity_error"], to_json(summary)["velocity_error"]);
 }
 
 }  // namespace
