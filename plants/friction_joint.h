@@ -15,9 +15,10 @@
 
 namespace stobench {
 
-template <class Friction>
+template <class FrictionLaw>
 struct FrictionJoint {
   static constexpr int kDim = 1;
+  using Friction = FrictionLaw;
 
   double inertia = 1.0;  ///< J [kg m²] (or [kg] for a linear joint)
   double gravity = 0.0;  ///< G [N m], the amplitude of the gravity torque G sin q
