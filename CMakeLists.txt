@@ -20,7 +20,7 @@ if(STOBENCH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   if(STOBENCH_CCACHE_PROGRAM)
     # The sloppiness lets ccache cache the compiles that use the precompiled header.
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
-        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${STOBENCH_CCACHE_PROGRAM})
+        CCACHE_SLOPPINESS=pch_defines,time_macros ${STOBENCH_CCACHE_PROGRAM})
   endif()
 endif()
 

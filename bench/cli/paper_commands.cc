@@ -74,9 +74,10 @@ std::string seconds_or_never(const ErrorMetrics& m) {
 
 /// The side-by-side table: per estimator and error, the convergence time into its band, the
 /// peak over the run, and the RMS and max after convergence.
-void print_comparison(const std::vector<EstimatorOutcome>& rows) {
+void print_comparison(const std::vector<EstimatorOutcome>& rows, ControllerFeedback feedback) {
   if (rows.empty()) return;
-  std::printf("\nestimators side by side on the same samples (position band %g rad, velocity band %g rad/s)\n",
+  std::printf("\nestimators side by side, %s (position band %g rad, velocity band %g rad/s)\n",
+              feedback == ControllerFeedback::kTrueState ? "on the same samples" : "each in its own closed loop",
               rows.front().position.band, rows.front().velocity.band);
   std::printf("  %-15s | %9s %10s %10s %10s | %9s %10s %10s %10s\n", "estimator", "e1 conv s", "peak", "rms after",
               "max after", "e2 conv s", "peak", "rms after", "max after");
@@ -93,7 +94,7 @@ void run_paper(const PaperExampleConfig& config, const std::string& out_dir, int
   const PaperExampleSummary summary = summarize(config, run);
   print_paper_summary(summary);
   const std::vector<EstimatorOutcome> comparison = compare_estimators(config);
-  print_comparison(comparison);
+  print_comparison(comparison, config.feedback);
   nlohmann::json results = to_json(summary);
   results["estimators"] = nlohmann::json::array();
   for (const EstimatorOutcome& row : comparison) results["estimators"].push_back(comparison_row_to_json(row));
