@@ -303,5 +303,30 @@ TEST(Shard, ParsesIOfNAndRejectsTheRest) {
     EXPECT_THROW(parse_shard(bad), std::invalid_argument) << bad;
 }
 
+TEST(ResultTable, RequiresEveryFieldTheMarkdownShows) {
+  // Found by the table fuzzer: a table without seeds.count passed the reader and then threw
+  // nlohmann's out_of_range in table_markdown. Every field the Markdown reads is required.
+  const std::string minimal = R"({"schema": "stobench/table/v2", "study": "x", "seeds": {}, "rows": []})";
+  try {
+    parse_table(minimal, "t.json");
+    FAIL() << "a table without seeds.count was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds.count"), std::string::npos) << e.what();
+  }
+  std::ifstream in(std::string(STOBENCH_SOURCE_DIR) + "/results/studies/paper_example/table.json");
+  const nlohmann::json published = nlohmann::json::parse(in);
+  EXPECT_FALSE(table_markdown(parse_table(published.dump(), "t.json")).empty());
+  for (const char* key : {"grid_index", "runs", "diverged_runs"}) {
+    nlohmann::json table = published;
+    table["rows"][0].erase(key);
+    try {
+      parse_table(table.dump(), "t.json");
+      ADD_FAILURE() << "a row without " << key << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("rows[0].") + key), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stobench
