@@ -12,5 +12,5 @@ scenario="$1"
 out_root="$2"
 shards="$3"
 shard="${SLURM_ARRAY_TASK_ID:?run this script as a Slurm array task (sbatch --array=0-$((shards - 1)))}"
-exec "$(dirname "$0")/../build/bench/stobench" run "$scenario" --out "$out_root/shard-$shard" \
+exec "$(dirname "$0")/../../build/bench/stobench" run "$scenario" --out "$out_root/shard-$shard" \
   --shard "$shard/$shards" --threads "${SLURM_CPUS_PER_TASK:-0}" --quiet
