@@ -106,6 +106,11 @@ double JsonObjectReader::non_negative_number(const std::string& key, double fall
   return x;
 }
 
+long JsonObjectReader::integer(const std::string& key, long min_value, long max_value) {
+  required(key);
+  return integer(key, min_value, min_value, max_value);
+}
+
 long JsonObjectReader::integer(const std::string& key, long fallback, long min_value, long max_value) {
   const nlohmann::json* v = optional(key);
   if (!v) return fallback;

@@ -51,6 +51,7 @@ class JsonObjectReader {
   double positive_number(const std::string& key, double fallback);
   double non_negative_number(const std::string& key, double fallback);
   long integer(const std::string& key, long fallback, long min_value, long max_value);
+  long integer(const std::string& key, long min_value, long max_value);  ///< required
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key);
   std::string string(const std::string& key, const std::string& fallback);

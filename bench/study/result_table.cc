@@ -163,24 +163,20 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
   r.string("study");
   // Every field the Markdown shows is required here, so table_markdown never meets a missing one.
   JsonObjectReader seeds = r.object("seeds");
-  seeds.required("count");
-  seeds.integer("count", 1, 1, 1L << 40);
+  seeds.integer("count", 1, 1L << 40);
   const nlohmann::json& rows = r.required("rows");
   if (!rows.is_array()) throw JsonInputError(r.child_path("rows"), "expected an array of rows");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     JsonObjectReader row(rows[i], r.child_path("rows") + "[" + std::to_string(i) + "]");
-    row.required("grid_index");
-    row.integer("grid_index", 0, 0, 1L << 30);
+    row.integer("grid_index", 0, 1L << 30);
     const nlohmann::json& parameters = row.required("parameters");
     if (!parameters.is_object()) throw JsonInputError(row.child_path("parameters"), "expected an object");
     row.string("estimator");
-    row.required("runs");
-    row.integer("runs", 1, 1, 1L << 40);
+    row.integer("runs", 1, 1L << 40);
     const double fraction = row.number("converged_fraction");
     if (fraction < 0 || fraction > 1)
       throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
-    row.required("diverged_runs");
-    row.integer("diverged_runs", 0, 0, 1L << 40);
+    row.integer("diverged_runs", 0, 1L << 40);
     check_summary(row.required("rejected_measurements"), row.child_path("rejected_measurements"));
     check_error_summaries(row.required("velocity"), row.child_path("velocity"));
     check_error_summaries(row.required("position"), row.child_path("position"));
