@@ -56,7 +56,8 @@ class TrackingController {
     const V feedback = options_.kp.cwiseProduct(e) + options_.kd.cwiseProduct(edot);
     if (!options_.computed_torque) return feedback;
     const V qddot_ref = -options_.amplitude * (options_.omega * options_.omega * s);
-    return model_.mass_matrix(q) * (qddot_ref + feedback) + model_.coriolis_forces(q, qdot) + model_.gravity_forces(q);
+    return mass_matrix(model_, q) * (qddot_ref + feedback) + coriolis_forces(model_, q, qdot) +
+           model_.gravity_forces(q);
   }
 
   nlohmann::json describe() const {

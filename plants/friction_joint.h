@@ -4,7 +4,7 @@
 // model (1) with M = J, C = 0 and G(q) = G sin q + c: a gravity term (a link whose centre of mass
 // makes the angle q with the vertical; G = m g l) and a constant offset c (an unmodelled bias,
 // e.g. a cable or a torque sensor offset). With G = 0 it is a block on a surface; with
-// Friction = CoulombViscousFriction, G = M g L / 2 and c = 0, the paper's pendulum.
+// FrictionLaw = CoulombViscousFriction, G = M g L / 2 and c = 0, the paper's pendulum.
 // It is a MechanicalPlant, so the truth simulator runs it and PlantNominalModel observes it.
 
 #include <cmath>
@@ -18,12 +18,13 @@ namespace stobench {
 template <class FrictionLaw>
 struct FrictionJoint {
   static constexpr int kDim = 1;
-  using Friction = FrictionLaw;
 
   double inertia = 1.0;  ///< J [kg m²] (or [kg] for a linear joint)
   double gravity = 0.0;  ///< G [N m], the amplitude of the gravity torque G sin q
   double offset = 0.0;   ///< c [N m]
-  Friction joint_friction{};
+  FrictionLaw joint_friction{};
+  static constexpr double FrictionJoint::*kInertia =
+      &FrictionJoint::inertia;  // a SingleJointPlant (mechanical_plant.h)
 
   void validate() const {
     require_positive(inertia, "joint.inertia");
@@ -33,19 +34,10 @@ struct FrictionJoint {
   }
 
   template <typename T>
-  Mat<1, T> mass_matrix(const Vec<1, T>&) const {
-    return Mat<1, T>(T(inertia));
-  }
-  template <typename T>
-  Vec<1, T> coriolis_forces(const Vec<1, T>&, const Vec<1, T>&) const {
-    return Vec<1, T>::Zero();
-  }
-  template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
     using std::sin;
     return Vec<1, T>(T(gravity) * sin(q[0]) + T(offset));
   }
-  const Friction& friction(int) const { return joint_friction; }
 
   nlohmann::json describe() const {
     return {{"plant", "friction_joint"},

@@ -17,11 +17,12 @@ namespace stobench {
 template <class FrictionLaw>
 struct BasicMassSpring {
   static constexpr int kDim = 1;
-  using Friction = FrictionLaw;
 
   double mass = 1.0;       ///< m [kg]
   double stiffness = 0.0;  ///< k [N/m], the spring to ground (an "elasticity term" of the paper)
-  Friction joint_friction{};
+  FrictionLaw joint_friction{};
+  static constexpr double BasicMassSpring::*kInertia =
+      &BasicMassSpring::mass;  // a SingleJointPlant (mechanical_plant.h)
 
   void validate() const {
     require_positive(mass, "mass_spring.mass");
@@ -29,20 +30,11 @@ struct BasicMassSpring {
     joint_friction.validate();
   }
 
-  template <typename T>
-  Mat<1, T> mass_matrix(const Vec<1, T>&) const {
-    return Mat<1, T>(T(mass));
-  }
-  template <typename T>
-  Vec<1, T> coriolis_forces(const Vec<1, T>&, const Vec<1, T>&) const {
-    return Vec<1, T>::Zero();
-  }
   /// The spring plays the part of G(q) in model (1).
   template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
     return Vec<1, T>(T(stiffness) * q[0]);
   }
-  const Friction& friction(int) const { return joint_friction; }
 
   /// Mass, stiffness and friction levels multiplied by factor (model mismatch).
   BasicMassSpring perturbed(double factor) const {

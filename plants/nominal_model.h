@@ -42,14 +42,15 @@ class PlantNominalModel {
   /// f(t, q, q̇, u); T is double, or an autodiff scalar for the EKF's Jacobian.
   template <typename T>
   Vec<kDim, T> acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot, const Vec<kDim, T>& u) const {
-    Vec<kDim, T> generalized_force = u - plant_.coriolis_forces(q, qdot);
+    Vec<kDim, T> generalized_force = u - coriolis_forces(plant_, q, qdot);
     if constexpr (DrivenPlant<Plant>) generalized_force += drive_forces_of(plant_, t).template cast<T>();
     if (terms_.gravity) generalized_force -= plant_.gravity_forces(q);
     for (int j = 0; j < kDim; ++j) {
-      if (terms_.viscous_friction) generalized_force[j] -= plant_.friction(j).viscous_force(qdot[j]);
-      if (terms_.dry_friction) generalized_force[j] -= plant_.friction(j).dry_force(qdot[j], terms_.dry_friction_sign);
+      if (terms_.viscous_friction) generalized_force[j] -= friction_of(plant_, j).viscous_force(qdot[j]);
+      if (terms_.dry_friction)
+        generalized_force[j] -= friction_of(plant_, j).dry_force(qdot[j], terms_.dry_friction_sign);
     }
-    return solve_inertia<kDim, T>(plant_.mass_matrix(q), generalized_force);
+    return solve_inertia<kDim, T>(mass_matrix(plant_, q), generalized_force);
   }
 
   const Plant& plant() const { return plant_; }

@@ -14,13 +14,13 @@ namespace stobench {
 
 struct Pendulum {
   static constexpr int kDim = 1;
-  using Friction = CoulombViscousFriction;
 
-  double mass = 0.2;                                         ///< M [kg]
-  double gravity = 9.81;                                     ///< g [m/s²]
-  double length = 0.3;                                       ///< L [m]
-  double inertia = 0.05;                                     ///< J [kg m²]
-  Friction joint_friction{.coulomb = 0.25, .viscous = 0.2};  ///< Ps [N m], Vs [N m s]
+  double mass = 0.2;                                                       ///< M [kg]
+  double gravity = 9.81;                                                   ///< g [m/s²]
+  double length = 0.3;                                                     ///< L [m]
+  double inertia = 0.05;                                                   ///< J [kg m²]
+  CoulombViscousFriction joint_friction{.coulomb = 0.25, .viscous = 0.2};  ///< Ps [N m], Vs [N m s]
+  static constexpr double Pendulum::*kInertia = &Pendulum::inertia;        // a SingleJointPlant (mechanical_plant.h)
 
   /// The paper's values: M = 0.2, g = 9.81, L = 0.3, J = 0.05, Vs = 0.2, Ps = 0.25.
   static Pendulum paper() { return Pendulum{}; }
@@ -34,19 +34,10 @@ struct Pendulum {
   }
 
   template <typename T>
-  Mat<1, T> mass_matrix(const Vec<1, T>&) const {
-    return Mat<1, T>(T(inertia));
-  }
-  template <typename T>
-  Vec<1, T> coriolis_forces(const Vec<1, T>&, const Vec<1, T>&) const {
-    return Vec<1, T>::Zero();
-  }
-  template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
     using std::sin;
     return Vec<1, T>(T(0.5 * mass * gravity * length) * sin(q[0]));
   }
-  const Friction& friction(int) const { return joint_friction; }
 
   /// Mass, length, inertia and friction levels multiplied by factor (model mismatch); g is kept.
   Pendulum perturbed(double factor) const {

@@ -20,13 +20,14 @@ namespace stobench {
 template <class FrictionLaw>
 struct BasicStickSlipRig {
   static constexpr int kDim = 1;
-  using Friction = FrictionLaw;
 
   double mass = 1.0;            ///< m [kg]
   double stiffness = 1.0;       ///< k [N/m] of the pulling spring
   double drive_velocity = 0.1;  ///< v_d [m/s] of the spring's far end
   double drive_start = 0.0;     ///< s0 [m]: the far end's position at t = 0
-  Friction joint_friction{.coulomb = 1.0, .viscous = 0.0, .static_friction = 1.5};
+  FrictionLaw joint_friction{.coulomb = 1.0, .viscous = 0.0, .static_friction = 1.5};
+  static constexpr double BasicStickSlipRig::*kInertia =
+      &BasicStickSlipRig::mass;  // a SingleJointPlant (mechanical_plant.h)
 
   void validate() const {
     require_positive(mass, "stick_slip_rig.mass");
@@ -37,20 +38,11 @@ struct BasicStickSlipRig {
   }
 
   template <typename T>
-  Mat<1, T> mass_matrix(const Vec<1, T>&) const {
-    return Mat<1, T>(T(mass));
-  }
-  template <typename T>
-  Vec<1, T> coriolis_forces(const Vec<1, T>&, const Vec<1, T>&) const {
-    return Vec<1, T>::Zero();
-  }
-  template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
     return Vec<1, T>(T(stiffness) * q[0]);
   }
   /// d(t) = k (s0 + v_d t): the spring's pull, less its k q part in G(q).
   Vec<1> drive_forces(double t) const { return Vec<1>(stiffness * (drive_start + drive_velocity * t)); }
-  const Friction& friction(int) const { return joint_friction; }
 
   BasicStickSlipRig perturbed(double factor) const {
     return {mass * factor, stiffness * factor, drive_velocity, drive_start, joint_friction.scaled(factor)};

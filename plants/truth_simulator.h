@@ -121,9 +121,10 @@ class TruthSimulator {
     V f;
     for (int j = 0; j < kDim; ++j) {
       if constexpr (kDynamicFriction) {
-        f[j] = plant_.friction(j).force(qdot_[j], z_[j]);
+        f[j] = friction_of(plant_, j).force(qdot_[j], z_[j]);
       } else {
-        f[j] = mode_[j] == JointMode::kStuck ? 0.0 : plant_.friction(j).sliding_force(qdot_[j], direction(mode_[j]));
+        f[j] =
+            mode_[j] == JointMode::kStuck ? 0.0 : friction_of(plant_, j).sliding_force(qdot_[j], direction(mode_[j]));
       }
     }
     return f;
@@ -142,16 +143,16 @@ class TruthSimulator {
 
   /// Generalized force without the friction of stuck joints: τ + d(t) − C q̇ − G − P_sliding.
   V applied_force(double t, const V& q, const V& qdot, const V& u, const Modes& modes) const {
-    V f = u + drive_forces_of(plant_, t) - plant_.coriolis_forces(q, qdot) - plant_.gravity_forces(q);
+    V f = u + drive_forces_of(plant_, t) - coriolis_forces(plant_, q, qdot) - plant_.gravity_forces(q);
     for (int j = 0; j < kDim; ++j) {
-      if (modes[j] != JointMode::kStuck) f[j] -= plant_.friction(j).sliding_force(qdot[j], direction(modes[j]));
+      if (modes[j] != JointMode::kStuck) f[j] -= friction_of(plant_, j).sliding_force(qdot[j], direction(modes[j]));
     }
     return f;
   }
 
   /// q̈ with stuck joints held: the inertia equations with stuck rows/columns set to identity.
   V acceleration(double t, const V& q, const V& qdot, const V& u, const Modes& modes) const {
-    Mat<kDim> m = plant_.mass_matrix(q);
+    Mat<kDim> m = mass_matrix(plant_, q);
     V f = applied_force(t, q, qdot, u, modes);
     for (int j = 0; j < kDim; ++j) {
       if (modes[j] == JointMode::kStuck) {
@@ -167,14 +168,14 @@ class TruthSimulator {
   /// The friction force each stuck joint must supply to stay at rest.
   V holding_force(const V& u, const Modes& modes) const {
     const V qddot = acceleration(t_, q_, qdot_, u, modes);
-    return applied_force(t_, q_, qdot_, u, modes) - plant_.mass_matrix(q_) * qddot;
+    return applied_force(t_, q_, qdot_, u, modes) - mass_matrix(plant_, q_) * qddot;
   }
 
   void release_unholdable_joints(const V& u) {
     for (int j = 0; j < kDim; ++j) {
       if (mode_[j] != JointMode::kStuck) continue;
       const double f = holding_force(u, mode_)[j];
-      if (std::abs(f) > plant_.friction(j).static_level()) {
+      if (std::abs(f) > friction_of(plant_, j).static_level()) {
         mode_[j] = f > 0 ? JointMode::kSlidingPositive : JointMode::kSlidingNegative;
         ++events_;
       }
@@ -263,12 +264,12 @@ class TruthSimulator {
   /// (q̇, q̈, ż) of model (1) with dynamic friction F_j(q̇_j, z_j).
   DynamicState dynamic_rate(double t, const DynamicState& x, const V& u) const {
     DynamicState rate{x.qdot, V(), V()};
-    V f = u + drive_forces_of(plant_, t) - plant_.coriolis_forces(x.q, x.qdot) - plant_.gravity_forces(x.q);
+    V f = u + drive_forces_of(plant_, t) - coriolis_forces(plant_, x.q, x.qdot) - plant_.gravity_forces(x.q);
     for (int j = 0; j < kDim; ++j) {
-      rate.z[j] = plant_.friction(j).state_rate(x.qdot[j], x.z[j]);
-      f[j] -= plant_.friction(j).force(x.qdot[j], x.z[j]);
+      rate.z[j] = friction_of(plant_, j).state_rate(x.qdot[j], x.z[j]);
+      f[j] -= friction_of(plant_, j).force(x.qdot[j], x.z[j]);
     }
-    rate.qdot = solve_inertia<kDim>(plant_.mass_matrix(x.q), f);
+    rate.qdot = solve_inertia<kDim>(mass_matrix(plant_, x.q), f);
     return rate;
   }
 
@@ -276,7 +277,7 @@ class TruthSimulator {
     double remaining = h;
     while (remaining > 0.0) {
       double rate = 0.0;
-      for (int j = 0; j < kDim; ++j) rate = std::max(rate, plant_.friction(j).stiffness_rate(qdot_[j]));
+      for (int j = 0; j < kDim; ++j) rate = std::max(rate, friction_of(plant_, j).stiffness_rate(qdot_[j]));
       if (!std::isfinite(rate)) {
         throw std::runtime_error("truth integrator: the friction state diverged at t = " + describe_value(t_));
       }

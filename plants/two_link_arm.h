@@ -92,8 +92,6 @@ struct BasicTwoLinkArm {
            mass2 * center2 * gravity * std::sin(q[0] + q[1]);
   }
 
-  const Friction& friction(int j) const { return joint_friction[static_cast<std::size_t>(j)]; }
-
   BasicTwoLinkArm perturbed(double factor) const {
     BasicTwoLinkArm p = *this;
     p.mass1 *= factor;

@@ -144,13 +144,10 @@ using ModelPlantOf = decltype(coulomb_twin(std::declval<const Plant&>()));
 /// The friction of every joint, given as one object for all joints or an array of n objects.
 template <class Plant>
 auto with_joint_frictions(Plant p, const nlohmann::json& j, const std::string& path) {
-  using Law = typename Plant::Friction;
+  using Law = FrictionOf<Plant>;
   const auto read_joint = [&](int joint, const nlohmann::json& value, const std::string& at) {
-    if constexpr (Plant::kDim == 1) {
-      p.joint_friction = read_friction<Law>(value, at, p.joint_friction);
-    } else {
-      p.joint_friction[joint] = read_friction<Law>(value, at, p.joint_friction[joint]);
-    }
+    Law& law = friction_of(p, joint);
+    law = read_friction<Law>(value, at, law);
   };
   if (j.is_array()) {
     if (j.size() != static_cast<std::size_t>(Plant::kDim)) {
@@ -169,22 +166,16 @@ auto with_joint_frictions(Plant p, const nlohmann::json& j, const std::string& p
 /// The model plant with its inertia set to J ("model.mismatch.inertia", e.g. an identified J):
 /// the pendulum's inertia, the mass of a mass-spring or of the stick-slip rig. The arm's mass
 /// matrix depends on q through several parameters, so one number cannot set it.
-inline Pendulum with_model_inertia(Pendulum p, double j, const std::string&) {
-  p.inertia = j;
-  return p;
-}
-inline MassSpring with_model_inertia(MassSpring p, double j, const std::string&) {
-  p.mass = j;
-  return p;
-}
-inline StickSlipRig with_model_inertia(StickSlipRig p, double j, const std::string&) {
-  p.mass = j;
-  return p;
-}
-inline TwoLinkArm with_model_inertia(const TwoLinkArm&, double, const std::string& path) {
-  throw JsonInputError(path,
-                       "the two-link arm's mass matrix M(q) is not one number; give the inertia for a "
-                       "one-joint plant only");
+template <MechanicalPlant Plant>
+Plant with_model_inertia(Plant p, double j, const std::string& path) {
+  if constexpr (SingleJointPlant<Plant>) {
+    p.*Plant::kInertia = j;
+    return p;
+  } else {
+    throw JsonInputError(path, "the " + p.describe().at("plant").template get<std::string>() +
+                                   " plant's mass matrix M(q) is not one number; give the inertia for a "
+                                   "one-joint plant only");
+  }
 }
 
 /// The estimator's nominal model of plant: its Coulomb twin, with the friction levels of

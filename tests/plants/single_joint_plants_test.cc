@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "plants/friction_joint.h"
 #include "plants/lugre_friction.h"
@@ -49,38 +50,40 @@ struct Sample<FrictionJoint<Law>> {
 };
 
 template <class Plant>
-class SingleJointPlant : public ::testing::Test {};
+class OneJointPlant : public ::testing::Test {};
 using Plants = ::testing::Types<Pendulum, MassSpring, BasicMassSpring<LuGreFriction>, StickSlipRig,
                                 BasicStickSlipRig<StribeckFriction>, FrictionJoint<StribeckFriction>>;
-TYPED_TEST_SUITE(SingleJointPlant, Plants);
+TYPED_TEST_SUITE(OneJointPlant, Plants);
 
-TYPED_TEST(SingleJointPlant, IsAOneCoordinateAggregateMechanicalPlant) {
+TYPED_TEST(OneJointPlant, IsAOneCoordinateAggregateMechanicalPlant) {
   static_assert(MechanicalPlant<TypeParam>);
-  static_assert(TypeParam::kDim == 1);
-  static_assert(std::is_same_v<FrictionOf<TypeParam>, typename TypeParam::Friction>);
+  static_assert(SingleJointPlant<TypeParam>);
+  static_assert(std::is_same_v<FrictionOf<TypeParam>,
+                               std::remove_cvref_t<decltype(std::declval<const TypeParam&>().joint_friction)>>);
   static_assert(std::is_aggregate_v<TypeParam>);
 }
 
-TYPED_TEST(SingleJointPlant, MassMatrixIsTheInertiaAndCoriolisIsZeroOnDoubleAndJet) {
+TYPED_TEST(OneJointPlant, MassMatrixIsTheInertiaAndCoriolisIsZeroOnDoubleAndJet) {
   const TypeParam plant = Sample<TypeParam>::plant();
   const double j = Sample<TypeParam>::kInertia;
   for (const double q : {-1.2, 0.0, 0.3}) {
     const Vec<1> qd(q), vd(0.7);
-    EXPECT_EQ(plant.mass_matrix(qd)(0, 0), j) << q;
-    EXPECT_EQ(plant.coriolis_forces(qd, vd)[0], 0.0) << q;
+    EXPECT_EQ(mass_matrix(plant, qd)(0, 0), j) << q;
+    EXPECT_EQ(coriolis_forces(plant, qd, vd)[0], 0.0) << q;
     const Vec<1, Jet1> qj(Jet1(q, 0)), vj(Jet1(0.7, 0));
-    const Jet1 m = plant.mass_matrix(qj)(0, 0);
+    const Jet1 m = mass_matrix(plant, qj)(0, 0);
     EXPECT_EQ(m.a, j) << q;
     EXPECT_EQ(m.v[0], 0.0) << q;
-    const Jet1 c = plant.coriolis_forces(qj, vj)[0];
+    const Jet1 c = coriolis_forces(plant, qj, vj)[0];
     EXPECT_EQ(c.a, 0.0) << q;
     EXPECT_EQ(c.v[0], 0.0) << q;
   }
 }
 
-TYPED_TEST(SingleJointPlant, ItsOneFrictionLawIsValidatedAndDescribed) {
+TYPED_TEST(OneJointPlant, ItsOneFrictionLawIsValidatedAndDescribed) {
   TypeParam plant = Sample<TypeParam>::plant();
-  EXPECT_EQ(&plant.friction(0), &plant.joint_friction);
+  EXPECT_EQ(&friction_of(plant, 0), &plant.joint_friction);
+  EXPECT_EQ(&friction_of(std::as_const(plant), 0), &plant.joint_friction);
   EXPECT_EQ(plant.describe()["friction"], plant.joint_friction.describe());
   EXPECT_NO_THROW(plant.validate());
   // A negative viscous coefficient is the law's to reject; the plant must ask it.

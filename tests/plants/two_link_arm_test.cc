@@ -7,6 +7,7 @@
 
 #include "estimators/super_twisting_observer.h"
 #include "plants/computed_torque_controller.h"
+#include "plants/mechanical_plant.h"
 #include "plants/nominal_model.h"
 #include "plants/random.h"
 #include "plants/sampled_run.h"
@@ -23,6 +24,18 @@ TwoLinkArm frictionless_arm() {
 
 double energy(const TwoLinkArm& arm, const Vec<2>& q, const Vec<2>& qdot) {
   return 0.5 * qdot.dot(arm.mass_matrix(q) * qdot) + arm.potential_energy(q);
+}
+
+TEST(TwoLinkArm, ModelOneReachesItsOwnMassMatrixCoriolisAndPerJointFriction) {
+  // The arm is not a SingleJointPlant: the free functions of mechanical_plant.h are its members,
+  // and joint j's law is element j of its array.
+  static_assert(MechanicalPlant<TwoLinkArm> && !SingleJointPlant<TwoLinkArm>);
+  const TwoLinkArm arm;
+  const Vec<2> q(0.3, -1.1), qdot(0.7, 0.2);
+  EXPECT_EQ(mass_matrix(arm, q), arm.mass_matrix(q));
+  EXPECT_EQ(coriolis_forces(arm, q, qdot), arm.coriolis_forces(q, qdot));
+  EXPECT_EQ(&friction_of(arm, 0), &arm.joint_friction[0]);
+  EXPECT_EQ(&friction_of(arm, 1), &arm.joint_friction[1]);
 }
 
 TEST(TwoLinkArm, MassMatrixIsSymmetricPositiveDefiniteAtRandomConfigurations) {
