@@ -18,9 +18,10 @@ option(STOBENCH_CCACHE "Compile through ccache when it is installed" ON)
 if(STOBENCH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(STOBENCH_CCACHE_PROGRAM ccache)
   if(STOBENCH_CCACHE_PROGRAM)
-    # The sloppiness lets ccache cache the compiles that use the precompiled header.
+    # The sloppiness lets ccache cache the compiles that use the precompiled header; the base
+    # directory makes paths relative, so two checkouts (git worktrees) share the cache.
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
-        CCACHE_SLOPPINESS=pch_defines,time_macros ${STOBENCH_CCACHE_PROGRAM})
+        CCACHE_SLOPPINESS=pch_defines,time_macros CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${STOBENCH_CCACHE_PROGRAM})
   endif()
 endif()
 
