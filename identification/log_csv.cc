@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "estimators/parameter_checks.h"
 
@@ -88,6 +90,38 @@ std::optional<std::pair<Quantity, int>> parse_name(const std::string& name) {
   return std::nullopt;
 }
 
+/// The line (from 1) on which byte offset of text stands.
+long line_of(std::string_view text, std::size_t offset) {
+  return 1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n'));
+}
+
+/// A CSV log is text: a control byte other than tab, CR and LF (a NUL above all) means another
+/// kind of file, named without echoing its bytes.
+void require_text(std::string_view text, const ErrorAt& error) {
+  const auto binary = std::find_if(text.begin(), text.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return (byte < 0x20 && c != '\t' && c != '\n' && c != '\r') || byte == 0x7f;
+  });
+  if (binary == text.end()) return;
+  const auto offset = static_cast<std::size_t>(binary - text.begin());
+  char code[8];
+  std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(*binary)));
+  error.line(line_of(text, offset), "not a text CSV file (byte " + std::string(code) + " at offset " +
+                                        std::to_string(offset) + "); give the log as CSV text");
+}
+
+/// The last row must end with its end-of-line: a file cut while it was written ends inside a
+/// number ("2.4e-16" read as 2.4), so a line without one is not a sample.
+void require_complete_last_line(std::string_view text, const ErrorAt& error) {
+  if (text.empty() || text.back() == '\n') return;
+  const std::size_t start = text.rfind('\n') == std::string_view::npos ? 0 : text.rfind('\n') + 1;
+  const std::string last = trim(std::string(text.substr(start)));
+  if (last.empty() || last[0] == '#') return;
+  error.line(line_of(text, start),
+             "the last line has no end-of-line, so the file may have been cut while it was written; a line "
+             "without its end-of-line is not a sample (end the file with a newline if the row is complete)");
+}
+
 }  // namespace
 
 void LogReadOptions::validate() const {
@@ -108,7 +142,11 @@ void LogReadOptions::validate() const {
 MotionLog parse_log_csv(const std::string& text, const std::string& source, const LogReadOptions& options) {
   options.validate();
   const ErrorAt error(source);
-  std::istringstream in(text);
+  std::string_view body(text);
+  if (body.starts_with("\xEF\xBB\xBF")) body.remove_prefix(3);  // a UTF-8 byte-order mark, as spreadsheets write
+  require_text(body, error);
+  require_complete_last_line(body, error);
+  std::istringstream in{std::string(body)};
   std::string line;
   long line_number = 0;
 

@@ -7,9 +7,13 @@
 // in any column order; other columns are ignored. A name may carry a unit in brackets,
 // "q0 [deg]", converted to SI: t in s|ms; q in rad|deg|m|mm; qdot in rad/s|deg/s|m/s|mm/s; u in
 // N|Nm|N m|mNm. Per-joint sign or scale conventions (an encoder counting the other way) come from
-// LogReadOptions. Every malformed input throws LogFormatError naming the line and column: a
-// missing column, a non-numeric or non-finite cell, a row of the wrong length, a duplicate row,
-// time that does not increase, a gap in time. Numbers are never guessed.
+// LogReadOptions. A name without a unit is read in SI (s, rad or m, N m or N). The input u_k of a
+// row is the force held over [t_k, t_{k+1}) (a zero-order hold, as a sampled controller applies
+// it). A UTF-8 byte-order mark before the header is skipped. Every malformed input throws
+// LogFormatError naming the line and column: a file that is not text, a last line without its
+// end-of-line (a file cut while written), a missing column, a non-numeric or non-finite cell, a
+// row of the wrong length, a duplicate row, time that does not increase, a gap in time. Numbers
+// are never guessed.
 
 #include <stdexcept>
 #include <string>

@@ -49,11 +49,36 @@ INSTANTIATE_TEST_SUITE_P(
                       BadLog{"blank_line_inside.csv", "line 4", "blank line inside the data"},
                       BadLog{"duplicate_column.csv", "line 1, column 4 (q)", "duplicate column (also column 2)"},
                       BadLog{"mixed_names.csv", "line 1", "mixes single-joint names"},
-                      BadLog{"no_header.csv", "line 1", "no header line"}),
+                      BadLog{"no_header.csv", "line 1", "no header line"},
+                      // Cut while written: the last u would read as 0.24 where 2.4e-16 was being written.
+                      BadLog{"truncated_last_line.csv", "line 5", "the last line has no end-of-line"},
+                      // NUL and other control bytes: named by code, never echoed.
+                      BadLog{"binary.csv", "line 3", "not a text CSV file (byte 0x00 at offset 23)"}),
     [](const ::testing::TestParamInfo<BadLog>& info) {
       std::string name = info.param.file;
       return name.substr(0, name.find('.'));
     });
+
+TEST(LogCsv, ABinaryFileIsNamedWithoutItsBytes) {
+  try {
+    parse_log_csv(std::string("t,q,u\n\x89PNG\x1a\n\0\0", 14), "image.png");
+    FAIL() << "a binary file was read";
+  } catch (const LogFormatError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message, "image.png: line 2: not a text CSV file (byte 0x1a at offset 10); give the log as CSV text");
+  }
+}
+
+TEST(LogCsv, AByteOrderMarkIsSkippedAndOnlyTheLastLineNeedsItsEndOfLine) {
+  const std::string rows = "0, 0.5, 1\n0.01, 0.25, 2\n0.02, 0.125, 3";
+  const MotionLog log = parse_log_csv("\xEF\xBB\xBFt, q, u\n" + rows + "\n", "bom.csv");
+  ASSERT_EQ(log.samples(), 3);
+  EXPECT_EQ(log.q[0][2], 0.125);
+  // A trailing comment or blank line without an end-of-line does not cut a sample.
+  EXPECT_EQ(parse_log_csv("t, q, u\n" + rows + "\n# end", "comment.csv").samples(), 3);
+  EXPECT_EQ(parse_log_csv("t, q, u\n" + rows + "\n  ", "blank.csv").samples(), 3);
+  EXPECT_THROW(parse_log_csv("t, q, u\n" + rows, "cut.csv"), LogFormatError);
+}
 
 TEST(LogCsv, UnitsScalesAndColumnOrderOfATwoJointLog) {
   const std::string text =

@@ -46,7 +46,7 @@ TEST(IdentifyCommand, EveryBadLogFailsWithItsLineAndWritesNoFile) {
     EXPECT_TRUE(fs::is_empty(dir)) << entry.path() << " left a file behind";
     ++checked;
   }
-  EXPECT_GE(checked, 15);  // the whole corpus of tests/data/bad_logs was found
+  EXPECT_GE(checked, 17);  // the whole corpus of tests/data/bad_logs was found
 }
 
 TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
