@@ -266,6 +266,7 @@ FitStage solve(const std::string& name, ceres::Problem& problem, const Identific
   stage.initial_cost = summary.initial_cost;
   stage.final_cost = summary.final_cost;
   stage.usable = summary.IsSolutionUsable();
+  stage.converged = summary.termination_type == ceres::CONVERGENCE;
   stage.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!stage.usable) throw std::runtime_error("identification: " + name + " failed: " + summary.message);
   return stage;
@@ -380,6 +381,7 @@ class JointFit {
       configure_theta(problem);
       add_equation_blocks(problem, sgn, w);
       result_.stages.push_back(solve("equation_error, tanh width " + describe_value(width), problem, o_));
+      result_.estimate_stage = result_.stages.size() - 1;
       std::vector<long> index;
       const std::vector<double> r = equation_residuals(sgn, &index);
       result_.equation_residuals = statistics(r);
@@ -486,6 +488,7 @@ class JointFit {
       const std::vector<std::array<double, 2>> first_states = states_;
       const ResidualStatistics first_residuals = result_.position_residuals;
       const double first_scale = sim_scale_;
+      const std::size_t first_stage = result_.estimate_stage;
       init_theta();
       states_ = initial_states;
       shooting_passes(", restart from the initial guess");
@@ -494,6 +497,7 @@ class JointFit {
         states_ = first_states;
         result_.position_residuals = first_residuals;
         sim_scale_ = first_scale;
+        result_.estimate_stage = first_stage;
       }
     }
   }
@@ -526,6 +530,7 @@ class JointFit {
       ceres::Problem problem;
       build_simulation_problem(problem, w);
       result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_));
+      result_.estimate_stage = result_.stages.size() - 1;
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
       result_.position_residuals = statistics(r);
@@ -739,6 +744,7 @@ nlohmann::json IdentificationOptions::describe() const {
           {"sign_annealing",
            {{"kind", "tanh"}, {"steps", annealing_steps}, {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
           {"simulation_error", simulation_error},
+          {"max_iterations", max_iterations},
           {"segment_length", segment_length},
           {"substeps", substeps},
           {"sliding_margin", sliding_margin},
@@ -797,7 +803,8 @@ nlohmann::json to_json(const Identification& id) {
                         {"initial_cost", s.initial_cost},
                         {"final_cost", s.final_cost},
                         {"seconds", s.seconds},
-                        {"usable", s.usable}});
+                        {"usable", s.usable},
+                        {"converged", s.converged}});
     }
     nlohmann::json gains = nlohmann::json::array();
     for (const GainRecommendation& g : j.gains) {
@@ -822,7 +829,9 @@ nlohmann::json to_json(const Identification& id) {
            {"at_estimate", j.f_plus.at_estimate},
            {"acceleration_bound", j.f_plus.acceleration_bound}}},
          {"gains", gains},
-         {"solver_stages", stages}});
+         {"solver_stages", stages},
+         {"estimate_stage", j.stages.at(j.estimate_stage).name},
+         {"estimate_converged", j.estimate_converged()}});
   }
   return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"joints", joints}};
 }

@@ -84,6 +84,9 @@ struct FitStage {
   double final_cost = 0.0;
   double seconds = 0.0;
   bool usable = false;  ///< Ceres's IsSolutionUsable()
+  /// Ceres stopped on a tolerance; false when it stopped at its iteration (or time) cap with a
+  /// usable but unfinished solution (NO_CONVERGENCE).
+  bool converged = false;
 };
 
 struct ResidualStatistics {
@@ -121,6 +124,7 @@ struct JointIdentification {
   ResidualStatistics equation_residuals;  ///< [N m] at the equation-error estimate
   ResidualStatistics position_residuals;  ///< [rad] of the simulation-error fit
   std::vector<FitStage> stages;
+  std::size_t estimate_stage = 0;  ///< the stage whose solution is the reported estimate
   long sliding_segments = 0;
   long segments = 0;
   FPlusBound f_plus;
@@ -128,6 +132,10 @@ struct JointIdentification {
   nlohmann::json model;                    ///< the fitted FrictionJoint's describe()
   std::vector<double> simulated_position;  ///< per sample; NaN outside sliding segments
   std::vector<double> smoothed_velocity;   ///< the smoother's (or the log's) velocity
+
+  /// Whether the solve the reported estimate comes from converged (earlier passes and discarded
+  /// restarts may not have; they are warnings, this is a failure).
+  bool estimate_converged() const { return stages.at(estimate_stage).converged; }
 
   /// The estimate of a parameter by name (throws std::invalid_argument if there is none).
   const ParameterEstimate& parameter(const std::string& name) const;

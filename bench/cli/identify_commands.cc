@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "bench/cli/commands.h"
 #include "bench/identification/identification_logs.h"
@@ -26,7 +28,28 @@ struct IdentifyCommand {
   IdentificationOptions options;
   LogReadOptions read;
   bool known_inertia = false;
+  bool accept_no_convergence = false;
 };
+
+/// Every solve that stopped at its iteration cap is a warning on standard error; an estimate that
+/// comes from such a solve fails the command (after its files are written, so nothing is lost)
+/// unless the user accepts it.
+void check_convergence(const Identification& id, const IdentifyCommand& c) {
+  std::string unconverged;
+  for (const JointIdentification& j : id.joints) {
+    for (const FitStage& s : j.stages) {
+      if (s.converged) continue;
+      std::fprintf(stderr, "stobench identify: warning: joint %d: the solve '%s' stopped without converging (%s)\n",
+                   j.joint, s.name.c_str(), s.termination.c_str());
+    }
+    if (!j.estimate_converged()) unconverged += (unconverged.empty() ? "" : ", ") + std::to_string(j.joint);
+  }
+  if (unconverged.empty() || c.accept_no_convergence) return;
+  throw std::runtime_error(
+      "identify: the estimate of joint(s) " + unconverged + " comes from a solve that did not converge (written to " +
+      c.out + " with \"estimate_converged\": false); raise --max-iterations (now " +
+      std::to_string(id.options.max_iterations) + "), or pass --accept-no-convergence to keep such an estimate");
+}
 
 void print_summary(const Identification& id, const MotionLog& log) {
   std::printf("friction identification (%s, loss %s): %ld samples, %d joint(s), step %.6g s, %.3f s\n",
@@ -79,6 +102,7 @@ void run_identify(const IdentifyCommand& c) {
   write_file_atomically(fit_path, fit);
   write_file_atomically(c.out, doc.dump(2) + "\n");
   std::printf(" wrote %s and %s\n", c.out.c_str(), fit_path.c_str());
+  check_convergence(id, c);
 }
 
 struct SimulateLogCommand {
@@ -175,6 +199,10 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_option("--position-scale", id->read.position_scale, "per joint, multiplies q (e.g. -1)");
   identify_cmd->add_option("--input-scale", id->read.input_scale, "per joint, multiplies u (e.g. -1)");
   identify_cmd->add_option("--threads", id->options.threads, "Ceres threads")->capture_default_str();
+  identify_cmd->add_option("--max-iterations", id->options.max_iterations, "iterations per Ceres solve")
+      ->capture_default_str();
+  identify_cmd->add_flag("--accept-no-convergence", id->accept_no_convergence,
+                         "exit 0 even if the estimate's solve stopped at --max-iterations");
   identify_cmd->callback([id] { run_identify(*id); });
 
   auto sim = std::make_shared<SimulateLogCommand>();

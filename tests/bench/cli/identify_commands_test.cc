@@ -65,7 +65,38 @@ TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
   EXPECT_GT(joint["parameters"]["coulomb"]["standard_error"].get<double>(), 0.0);
   EXPECT_TRUE(joint["gains"][0]["condition5"]["satisfied"].get<bool>());
   EXPECT_FALSE(joint["solver_stages"].empty());
+  EXPECT_TRUE(joint["estimate_converged"].get<bool>());
   EXPECT_TRUE(fs::exists(dir / "id_fit.csv"));
+}
+
+TEST(IdentifyCommand, AnEstimateFromASolveAtItsIterationCapFailsUnlessAccepted) {
+  const fs::path dir = scratch_dir("cap");
+  const std::string log = (dir / "log.csv").string(), out = (dir / "id.json").string();
+  run_command({"simulate-log", "pendulum", "--duration", "4", "--noise", "1e-4", "--seed", "5", "--out", log});
+  // Plain least squares from J = 0.1 (the truth is 0.05): no solve reaches its tolerance in
+  // one iteration, so the estimate's own solve is capped.
+  const std::vector<std::string> capped = {"identify",         log, "--gravity", "--inertia", "0.1", "--loss", "none",
+                                           "--max-iterations", "1", "--out",     out};
+  try {
+    run_command(capped);
+    ADD_FAILURE() << "a capped solve passed";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("joint(s) 0 comes from a solve that did not converge"), std::string::npos) << message;
+    EXPECT_NE(message.find("--max-iterations (now 1)"), std::string::npos) << message;
+  }
+  // The files are written all the same, and say so.
+  std::ifstream in(out);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  const nlohmann::json& joint = doc["results"]["joints"][0];
+  EXPECT_FALSE(joint["estimate_converged"].get<bool>());
+  EXPECT_EQ(joint["estimate_stage"], joint["solver_stages"].back()["name"]);
+  EXPECT_FALSE(joint["solver_stages"].back()["converged"].get<bool>());
+  EXPECT_EQ(doc["results"]["options"]["max_iterations"], 1);
+
+  std::vector<std::string> accepted = capped;
+  accepted.push_back("--accept-no-convergence");
+  EXPECT_NO_THROW(run_command(accepted));
 }
 
 }  // namespace
