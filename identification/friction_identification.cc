@@ -836,7 +836,13 @@ nlohmann::json to_json(const Identification& id) {
   return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"joints", joints}};
 }
 
-std::string fit_csv(const MotionLog& log, const JointIdentification& joint) {
+long fit_csv_stride(long samples, long max_rows) {
+  require(max_rows >= 1, "identify.fit_csv_rows must be >= 1, got " + std::to_string(max_rows));
+  return std::max(1L, (samples + max_rows - 1) / max_rows);
+}
+
+std::string fit_csv(const MotionLog& log, const JointIdentification& joint, long stride) {
+  require(stride >= 1, "identify.fit_csv_stride must be >= 1, got " + std::to_string(stride));
   std::ostringstream out;
   out.precision(12);
   out << "t,y,q_simulated,residual,v_smoothed\n";
@@ -847,7 +853,7 @@ std::string fit_csv(const MotionLog& log, const JointIdentification& joint) {
     s << std::setprecision(12) << x;
     return s.str();
   };
-  for (long k = 0; k < log.samples(); ++k) {
+  for (long k = 0; k < log.samples(); k += stride) {
     const double sim = joint.simulated_position.empty() ? kNaN : joint.simulated_position[k];
     const double y = log.q[joint.joint][k];
     out << log.t[k] << "," << y << "," << cell(sim) << "," << cell(sim - y) << ","

@@ -151,8 +151,12 @@ Identification identify(const MotionLog& log, const IdentificationOptions& optio
 
 nlohmann::json to_json(const Identification& identification);
 
-/// t, y, simulated q, residual and smoothed velocity per sample of joint j, for the fit plot.
-std::string fit_csv(const MotionLog& log, const JointIdentification& joint);
+/// t, y, simulated q, residual and smoothed velocity of joint j at every stride-th sample (from
+/// the first), for the fit plot.
+std::string fit_csv(const MotionLog& log, const JointIdentification& joint, long stride = 1);
+
+/// The stride of the fit trace: the smallest that keeps it within max_rows rows.
+long fit_csv_stride(long samples, long max_rows);
 
 const char* to_string(FrictionModel model);
 const char* to_string(RobustLoss loss);

@@ -24,7 +24,8 @@ namespace {
 struct IdentifyCommand {
   std::string log_path;
   std::string out = "id.json";
-  std::string fit_csv_path;  ///< empty: next to --out, "<stem>_fit.csv"
+  std::string fit_csv_path;   ///< empty: next to --out, "<stem>_fit.csv"
+  long fit_csv_rows = 20000;  ///< the fit trace's most rows: a long log's is strided to them (0: every sample)
   IdentificationOptions options;
   LogReadOptions read;
   bool known_inertia = false;
@@ -95,9 +96,10 @@ void run_identify(const IdentifyCommand& c) {
   const std::string fit_path =
       c.fit_csv_path.empty() ? (out.parent_path() / (out.stem().string() + "_fit.csv")).string() : c.fit_csv_path;
   // The fit trace first: id.json, the file a user acts on, appears only when everything worked.
+  const long stride = c.fit_csv_rows == 0 ? 1 : fit_csv_stride(log.samples(), c.fit_csv_rows);
   std::string fit;
   for (const JointIdentification& j : id.joints) {
-    fit += (log.joints() > 1 ? "# joint " + std::to_string(j.joint) + "\n" : std::string()) + fit_csv(log, j);
+    fit += (log.joints() > 1 ? "# joint " + std::to_string(j.joint) + "\n" : std::string()) + fit_csv(log, j, stride);
   }
   write_file_atomically(fit_path, fit);
   write_file_atomically(c.out, doc.dump(2) + "\n");
@@ -173,6 +175,12 @@ void add_identify_commands(CLI::App& app) {
           CLI::ignore_case));
   identify_cmd->add_option("--out", id->out, "the identification file (JSON)")->capture_default_str();
   identify_cmd->add_option("--fit-csv", id->fit_csv_path, "the fit trace for the plot (default: <out>_fit.csv)");
+  identify_cmd
+      ->add_option("--fit-csv-rows", id->fit_csv_rows,
+                   "at most this many rows in the fit trace, every k-th sample of a longer log (0: every "
+                   "sample)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   identify_cmd->add_option("--inertia", id->options.inertia, "J: the known value, or the start when fitted")
       ->capture_default_str();
   identify_cmd->add_flag("--known-inertia", id->known_inertia, "hold J at --inertia instead of fitting it");

@@ -69,6 +69,38 @@ TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
   EXPECT_TRUE(fs::exists(dir / "id_fit.csv"));
 }
 
+/// The first cell of each data row of a CSV file (comment lines and the header skipped).
+std::vector<double> first_column(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line) && line.starts_with("#")) {
+  }
+  std::vector<double> t;
+  while (std::getline(in, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+  return t;
+}
+
+TEST(IdentifyCommand, TheFitTraceOfALongLogIsStridedToItsRowLimit) {
+  const fs::path dir = scratch_dir("stride");
+  const std::string log = (dir / "log.csv").string(), out = (dir / "id.json").string();
+  run_command({"simulate-log", "pendulum", "--duration", "4", "--noise", "1e-4", "--seed", "5", "--out", log});
+  const std::vector<double> t = first_column(log);
+  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "0"});
+  // The fit trace prints 12 significant digits: t <= 4 s to within 1e-11 s, far below the step.
+  constexpr double kPrinted = 1e-11;
+  const std::vector<double> every = first_column(dir / "id_fit.csv");  // 0: every sample
+  ASSERT_EQ(every.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(every[i], t[i], kPrinted) << i;
+  // At most 1000 rows: every k-th sample from the first, k = ceil(n / 1000).
+  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "1000"});
+  const std::vector<double> strided = first_column(dir / "id_fit.csv");
+  const std::size_t k = (t.size() + 999) / 1000;
+  ASSERT_GT(k, 1u) << "the log is too short to need a stride";
+  ASSERT_EQ(strided.size(), (t.size() + k - 1) / k);
+  EXPECT_LE(strided.size(), 1000u);
+  for (std::size_t i = 0; i < strided.size(); ++i) EXPECT_NEAR(strided[i], t[i * k], kPrinted) << i;
+}
+
 TEST(IdentifyCommand, AnEstimateFromASolveAtItsIterationCapFailsUnlessAccepted) {
   const fs::path dir = scratch_dir("cap");
   const std::string log = (dir / "log.csv").string(), out = (dir / "id.json").string();
