@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <string_view>
 
 #include "estimators/parameter_checks.h"
 #include "estimators/sign.h"
@@ -596,8 +597,9 @@ class JointFit {
         result_.correlation_names.push_back(name);
       }
     }
-    if constexpr (requires { law_.static_friction; }) {
-      // Fs = Fc + (Fs − Fc): var = c00 + c11 + 2 c01.
+    if constexpr (Law::kParameterCount > 1 && std::string_view(Law::kParameterNames[1]) == "static_minus_coulomb") {
+      // Fs = Fc + (Fs − Fc): var = c00 + c11 + 2 c01. (The Coulomb–viscous law has a static
+      // level too, for the simulator's stiction, but does not fit it: its θ1 is the viscous σ2.)
       result_.parameters.push_back({"static_friction", theta_[0] + theta_[1],
                                     std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false});
     }

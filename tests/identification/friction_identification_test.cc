@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "estimators/gain_design.h"
@@ -52,6 +53,8 @@ TEST(NoiseFreeLog, CoulombViscousPendulumIsRecoveredTo1e6) {
   EXPECT_LT(relative_error(id.parameter("viscous").value, truth.joint_friction.viscous), kTolerance);
   EXPECT_LT(relative_error(id.parameter("inertia").value, truth.inertia), kTolerance);
   EXPECT_LT(relative_error(id.parameter("gravity").value, 0.5 * truth.mass * truth.gravity * truth.length), kTolerance);
+  // The Coulomb–viscous law fits no static level, so none is derived.
+  EXPECT_THROW(id.parameter("static_friction"), std::invalid_argument);
 }
 
 TEST(NoiseFreeLog, StribeckJointIsRecoveredTo1e6) {
