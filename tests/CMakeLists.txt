@@ -75,3 +75,10 @@ stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME IncludeDirection.EveryIncludeFollowsTheRoomTable
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_direction_test.py ${PROJECT_SOURCE_DIR})
+
+# The EMPS benchmark's files as logs (bench/datasets/emps.py), run by Debian's python3 (SciPy);
+# reported as skipped when the benchmark's files are not on this machine.
+set(STOBENCH_PYTHON /usr/bin/python3 CACHE FILEPATH "The python3 with Debian's python3-matplotlib and python3-scipy")
+add_test(NAME EmpsDataset.ChecksumsConversionAndTheLogReader
+         COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/datasets/emps_test.py $<TARGET_FILE:stobench>)
+set_tests_properties(EmpsDataset.ChecksumsConversionAndTheLogReader PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""bench/datasets/emps.py on the EMPS benchmark's own files: the checksums, an altered file refused,
+and the logs it writes, read back here and by stobench's own log reader.
+
+Usage: emps_test.py STOBENCH_BINARY   (the data from $STOBENCH_EMPS_DIR or ../shared/data/emps;
+exit 77, which ctest reports as skipped, with a line saying so when they are not there)
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "bench" / "datasets"))
+import emps  # noqa: E402
+
+SAMPLES = 24841  # 24.84 s at 1 kHz (the benchmark's description)
+
+
+def read_log(path):
+    """(the leading JSON comment, the header's names, the rows as floats) of a log."""
+    lines = Path(path).read_text().splitlines()
+    comment = [line[2:] for line in lines if line.startswith("# ")]
+    data = [line for line in lines if not line.startswith("#")]
+    names = [n.strip() for n in data[0].split(",")]
+    rows = [[float(c) for c in line.split(",")] for line in data[1:]]
+    return json.loads("\n".join(comment)), names, rows
+
+
+class Emps(unittest.TestCase):
+    folder = None
+    binary = None
+
+    def test_the_files_are_the_benchmarks_own(self):
+        for name, digest in emps.SOURCES.items():
+            self.assertEqual(emps.verify(self.folder / name), digest)
+
+    def test_an_altered_or_missing_file_is_refused_by_name(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            altered = Path(tmp) / "DATA_EMPS.mat"
+            shutil.copyfile(self.folder / "DATA_EMPS.mat", altered)
+            with open(altered, "r+b") as f:
+                f.seek(1000)
+                byte = f.read(1)
+                f.seek(1000)
+                f.write(bytes([byte[0] ^ 1]))  # one bit
+            with self.assertRaisesRegex(emps.EmpsError, f"{altered}: SHA-256 .* differs from the benchmark's"):
+                emps.convert(tmp, Path(tmp) / "out")
+            self.assertFalse((Path(tmp) / "out" / "DATA_EMPS.csv").exists())
+            with self.assertRaisesRegex(emps.EmpsError, "DATA_EMPS_PULSES.mat: missing; download the EMPS"):
+                emps.verify(Path(tmp) / "DATA_EMPS_PULSES.mat")
+            with self.assertRaisesRegex(emps.EmpsError, "no such folder; download .* nonlinearbenchmark.org"):
+                emps.data_dir(str(Path(tmp) / "nowhere"))
+
+    def test_the_logs_hold_the_benchmarks_signals_exactly(self):
+        import numpy as np
+        import scipy.io
+
+        with tempfile.TemporaryDirectory() as tmp:
+            emps.convert(self.folder, tmp)
+            for name in emps.SOURCES:
+                mat = scipy.io.loadmat(self.folder / name)
+                header, names, rows = read_log(Path(tmp) / (Path(name).stem + ".csv"))
+                pulses = "PULSES" in name
+                self.assertEqual(names, ["t [s]", "q [m]", "u [N]", "qg [m]"] + (["pulses [N]"] if pulses else []))
+                self.assertEqual(len(rows), SAMPLES)
+                self.assertEqual(header["sha256"], emps.SOURCES[name])
+                self.assertEqual(header["gtau_N_per_V"], float(mat["gtau"][0, 0]))
+                columns = np.array(rows).T
+                # Exact: the text is repr(), which reads back to the same double.
+                np.testing.assert_array_equal(columns[0], mat["t"].ravel())
+                np.testing.assert_array_equal(columns[1], mat["qm"].ravel())
+                np.testing.assert_array_equal(columns[2], mat["gtau"][0, 0] * mat["vir"].ravel())
+                np.testing.assert_array_equal(columns[3], mat["qg"].ravel())
+                if pulses:
+                    np.testing.assert_array_equal(columns[4], mat["pulses_N"].ravel().astype(float))
+
+    def test_stobench_reads_the_log(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            emps.convert(self.folder, tmp)
+            out = Path(tmp) / "id.json"
+            run = subprocess.run([self.binary, "identify", str(Path(tmp) / "DATA_EMPS.csv"), "--offset",
+                                  "--inertia", "95", "--no-simulation-error", "--out", str(out)],
+                                 capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            log = json.loads(out.read_text())["log"]
+            self.assertEqual(log["samples"], SAMPLES)
+            self.assertAlmostEqual(log["step"], 1e-3, delta=1e-7)  # the 1 kHz clock, to its jitter (< 5e-8 s)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    Emps.binary = sys.argv.pop(1)
+    try:
+        Emps.folder = emps.data_dir()
+    except emps.EmpsError as e:
+        print(f"emps_test.py: skipped: {e}")
+        sys.exit(77)
+    unittest.main(verbosity=2)
