@@ -1,5 +1,6 @@
-// stobench identify, stobench simulate-log: from a logged run to friction parameters, f+ and
-// gains (identification/friction_identification.h), and logs of a scenario's plant made without hardware
+// stobench identify, idim, simulate-log: from a logged run to friction parameters, f+ and gains
+// (identification/friction_identification.h), the inverse-dynamics least-squares reference fit
+// (identification/inverse_dynamics_fit.h), and logs of a scenario's plant made without hardware
 // (bench/identification/identification_logs.h). See docs/identification.md.
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bench/cli/commands.h"
 #include "bench/identification/identification_logs.h"
@@ -17,6 +19,7 @@
 #include "bench/io/provenance.h"
 #include "bench/study/scenario.h"
 #include "identification/friction_identification.h"
+#include "identification/inverse_dynamics_fit.h"
 
 namespace stobench {
 namespace {
@@ -105,6 +108,50 @@ void run_identify(const IdentifyCommand& c) {
   write_file_atomically(c.out, doc.dump(2) + "\n");
   std::printf(" wrote %s and %s\n", c.out.c_str(), fit_path.c_str());
   check_convergence(id, c);
+}
+
+struct IdimCommand {
+  std::string log_path;
+  std::vector<std::string> validation_logs;
+  std::string out = "idim.json";
+  InverseDynamicsOptions options;
+  LogReadOptions read;
+};
+
+void run_idim(const IdimCommand& c) {
+  const MotionLog log = read_log_csv(c.log_path, c.read);
+  std::vector<MotionLog> validation;
+  for (const std::string& path : c.validation_logs) validation.push_back(read_log_csv(path, c.read));
+  std::printf(
+      "inverse dynamics least squares (Butterworth order %d at %g Hz, filtfilt; %d edge samples; decimation "
+      "%d): %ld samples, %d joint(s)\n",
+      c.options.filter_order, c.options.cutoff, c.options.edge_samples, c.options.decimation, log.samples(),
+      log.joints());
+  nlohmann::json joints = nlohmann::json::array();
+  for (int j = 0; j < log.joints(); ++j) {
+    const InverseDynamicsFit fit = inverse_dynamics_fit(log, j, c.options);
+    std::printf(" joint %d (%ld rows; relative force error %.4g %%)\n", j, fit.rows, 100.0 * fit.relative_error);
+    for (const ParameterEstimate& p : fit.parameters) {
+      std::printf("   %-10s %14.8g  +- %.3g\n", p.name.c_str(), p.value, p.standard_error);
+    }
+    nlohmann::json joint = to_json(fit);
+    joint["validation"] = nlohmann::json::array();
+    for (std::size_t v = 0; v < validation.size(); ++v) {
+      const double error = inverse_dynamics_relative_error(validation[v], fit, c.options);
+      std::printf("   on %s: relative force error %.4g %%\n", c.validation_logs[v].c_str(), 100.0 * error);
+      joint["validation"].push_back({{"log", c.validation_logs[v]}, {"relative_error", error}});
+    }
+    joints.push_back(joint);
+  }
+  const nlohmann::json doc = {
+      {"schema", "stobench/idim/v1"},
+      {"kind", "inverse_dynamics_identification"},
+      {"provenance", provenance_json()},
+      {"log", {{"path", c.log_path}, {"samples", log.samples()}, {"joints", log.joints()}, {"step", log.step}}},
+      {"options", c.options.describe()},
+      {"joints", joints}};
+  write_file_atomically(c.out, doc.dump(2) + "\n");
+  std::printf(" wrote %s\n", c.out.c_str());
 }
 
 struct SimulateLogCommand {
@@ -212,6 +259,24 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_flag("--accept-no-convergence", id->accept_no_convergence,
                          "exit 0 even if the estimate's solve stopped at --max-iterations");
   identify_cmd->callback([id] { run_identify(*id); });
+
+  auto idim = std::make_shared<IdimCommand>();
+  CLI::App* idim_cmd = app.add_subcommand(
+      "idim", "fit J, viscous, Coulomb (and G, c) by inverse dynamics and least squares, the reference pipeline");
+  idim_cmd->add_option("log", idim->log_path, "the log (CSV: t, q, u; see docs/identification.md)")->required();
+  idim_cmd->add_option("--validate", idim->validation_logs, "logs the fit never saw: their relative force error");
+  idim_cmd->add_option("--out", idim->out, "the result (JSON)")->capture_default_str();
+  idim_cmd->add_flag("--gravity", idim->options.fit_gravity, "fit a gravity term G sin q");
+  idim_cmd->add_flag("--offset", idim->options.fit_offset, "fit a constant offset c");
+  idim_cmd->add_option("--cutoff", idim->options.cutoff, "the Butterworth low-pass's cutoff [Hz]")
+      ->capture_default_str();
+  idim_cmd->add_option("--filter-order", idim->options.filter_order, "its order (even)")->capture_default_str();
+  idim_cmd->add_option("--edge", idim->options.edge_samples, "samples dropped at each end")->capture_default_str();
+  idim_cmd->add_option("--decimation", idim->options.decimation, "keep every r-th row after low-passing (1: all)")
+      ->capture_default_str();
+  idim_cmd->add_option("--position-scale", idim->read.position_scale, "per joint, multiplies q (e.g. -1)");
+  idim_cmd->add_option("--input-scale", idim->read.input_scale, "per joint, multiplies u (e.g. -1)");
+  idim_cmd->callback([idim] { run_idim(*idim); });
 
   auto sim = std::make_shared<SimulateLogCommand>();
   CLI::App* sim_cmd = app.add_subcommand("simulate-log", "write the log of a simulated run of a scenario's plant");

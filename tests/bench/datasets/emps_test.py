@@ -79,6 +79,31 @@ class Emps(unittest.TestCase):
                 if pulses:
                     np.testing.assert_array_equal(columns[4], mat["pulses_N"].ravel().astype(float))
 
+    def test_the_reference_pipeline_reproduces_the_published_estimates(self):
+        # Janot, Gautier and Brunot (2019): IDIM-LS on DATA_EMPS, value and standard deviation.
+        published = {"inertia": (95.1089, 0.1085), "viscous": (203.5034, 1.1460), "coulomb": (20.3935, 0.1012),
+                     "offset": (-3.1648, 0.0444)}
+        with tempfile.TemporaryDirectory() as tmp:
+            emps.convert(self.folder, tmp)
+            out = Path(tmp) / "idim.json"
+            run = subprocess.run([self.binary, "idim", str(Path(tmp) / "DATA_EMPS.csv"), "--offset", "--validate",
+                                  str(Path(tmp) / "DATA_EMPS_PULSES.csv"), "--out", str(out)],
+                                 capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            joint = json.loads(out.read_text())["joints"][0]
+            for name, (value, sigma) in published.items():
+                ours = joint["parameters"][name]
+                self.assertLess(abs(ours["value"] - value), 2.0 * sigma, f"{name}: {ours} against {value} +- {sigma}")
+                # Our standard errors are the same least squares' : within 10 % of the published ones.
+                self.assertAlmostEqual(ours["standard_error"], sigma, delta=0.1 * sigma, msg=name)
+            # The published relative force error is 4.08 %; the filters' edges and the decimation's
+            # phase (MATLAB keeps the last sample, we the first) move it by a few hundredths.
+            self.assertAlmostEqual(joint["relative_error"], 0.0408, delta=0.001)
+            # The cross-test run has 5 N pulses the model does not know: a larger error, still a fit.
+            validation = joint["validation"][0]["relative_error"]
+            self.assertGreater(validation, joint["relative_error"])
+            self.assertLess(validation, 0.10)
+
     def test_stobench_reads_the_log(self):
         with tempfile.TemporaryDirectory() as tmp:
             emps.convert(self.folder, tmp)
