@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on built-in defaults: installs what is missing, builds, and regenerates results/:
 # the paper's example (Fig. 2, Fig. 3) with every estimator, Theorem 2's accuracy orders, the
-# discretization study, a stick-slip run, a friction identification from a generated log, gains
-# tuned by optimization, and the built-in studies of bench/scenarios/.
+# discretization study, a stick-slip run, a friction identification from a generated log, the
+# EMPS benchmark's reference fit (when its files are on the machine), gains tuned by optimization,
+# and the built-in studies of bench/scenarios/.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$repo/build"
@@ -33,6 +34,18 @@ rm -rf "$build_dir/studies/identified_observers"
   --identification results/identification/id.json=levant
 cp "$build_dir/studies/identified_observers/table.json" "$build_dir/studies/identified_observers/table.md" \
   results/identification/
+
+echo "== a real machine: the EMPS benchmark"
+# Its files are not part of the repository (README: where to get them); the logs converted from
+# them stay in build/, only the fit is published.
+if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); import emps; print(emps.data_dir())' 2>/dev/null)"; then
+  "$python" bench/datasets/emps.py --data-dir "$emps_dir" --out "$build_dir/emps"
+  mkdir -p results/emps
+  (cd "$build_dir/emps" && "$stobench" idim DATA_EMPS.csv --offset --validate DATA_EMPS_PULSES.csv \
+    --out "$repo/results/emps/idim.json")
+else
+  echo "EMPS skipped: its files are not here; download them from nonlinearbenchmark.org and set STOBENCH_EMPS_DIR (README)"
+fi
 
 # A study is run from scratch in build/studies (a rerun there would resume old cells); only its
 # table and figures are published.
