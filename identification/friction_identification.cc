@@ -759,11 +759,16 @@ nlohmann::json IdentificationOptions::describe() const {
           {"lambda_safety", lambda_safety}};
 }
 
-const ParameterEstimate& JointIdentification::parameter(const std::string& name) const {
+const ParameterEstimate& find_parameter(const std::vector<ParameterEstimate>& parameters, const std::string& name,
+                                        const std::string& what) {
   for (const ParameterEstimate& p : parameters) {
     if (p.name == name) return p;
   }
-  throw std::invalid_argument("identification: no parameter named '" + name + "'");
+  throw std::invalid_argument(what + ": no parameter named '" + name + "'");
+}
+
+const ParameterEstimate& JointIdentification::parameter(const std::string& name) const {
+  return find_parameter(parameters, name, "identification");
 }
 
 Identification identify(const MotionLog& log, const IdentificationOptions& options) {

@@ -74,6 +74,10 @@ struct ParameterEstimate {
   bool fitted = true;  ///< false: held at its given value (standard error 0)
 };
 
+/// The estimate named `name` of a fit's list (throws std::invalid_argument naming the fit, `what`).
+const ParameterEstimate& find_parameter(const std::vector<ParameterEstimate>& parameters, const std::string& name,
+                                        const std::string& what);
+
 /// One Ceres solve, with its summary kept.
 struct FitStage {
   std::string name;

@@ -80,10 +80,7 @@ nlohmann::json InverseDynamicsOptions::describe() const {
 }
 
 const ParameterEstimate& InverseDynamicsFit::parameter(const std::string& name) const {
-  for (const ParameterEstimate& p : parameters) {
-    if (p.name == name) return p;
-  }
-  throw std::invalid_argument("idim: no parameter named '" + name + "'");
+  return find_parameter(parameters, name, "idim");
 }
 
 InverseDynamicsFit inverse_dynamics_fit(const MotionLog& log, int joint, const InverseDynamicsOptions& options) {
