@@ -66,6 +66,8 @@ stobench_add_test(registry_test bench/registry/estimator_set_test.cc bench/regis
 stobench_add_test(tuning_rules_test estimators/tuning_rules_test.cc)
 stobench_add_test(gain_tuner_test bench/tuning/gain_tuner_test.cc)
 stobench_add_test(command_line_test bench/cli/command_line_test.cc)
+stobench_add_test(slurm_commands_test bench/cli/slurm_commands_test.cc)
+stobench_add_test(progress_bar_test bench/io/progress_bar_test.cc)
 stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)

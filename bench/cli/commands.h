@@ -39,4 +39,7 @@ void add_tune_commands(CLI::App& app);
 /// bench-report: a stobench_benchmarks JSON file as a Markdown table with ratios to the floors.
 void add_bench_report_commands(CLI::App& app);
 
+/// slurm: a study submitted to Slurm as a job array of shards and a job that merges them.
+void add_slurm_commands(CLI::App& app);
+
 }  // namespace stobench

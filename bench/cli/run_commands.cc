@@ -35,6 +35,18 @@ struct RunOptions {
   std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
 };
 
+/// Where a table's Markdown goes: beside it, table.json -> table.md.
+std::string markdown_path_beside(const std::string& table_path) {
+  return std::filesystem::path(table_path).replace_extension(".md").string();
+}
+
+/// Writes the Markdown of the table at table_path beside it, as `report` renders it; returns its path.
+std::string write_markdown_beside(const std::string& table_path) {
+  const std::string markdown_path = markdown_path_beside(table_path);
+  write_file_atomically(markdown_path, table_markdown(load_table(table_path)));
+  return markdown_path;
+}
+
 void run(const RunOptions& o) {
   nlohmann::json document = read_json_document(o.scenario);
   for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_document(file), file);
@@ -47,7 +59,7 @@ void run(const RunOptions& o) {
   options.out_dir = o.out;
   options.threads = o.threads;
   options.shard = parse_shard(o.shard);
-  options.progress = !o.quiet && ProgressBar::stderr_is_terminal();
+  options.progress = o.quiet ? ProgressStyle::kNone : ProgressBar::style_for_stderr();
   options.stop = &interrupt_requested;
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
@@ -64,10 +76,16 @@ void run(const RunOptions& o) {
     std::printf("  this shard is done; when every shard is, join them with: stobench merge DIRS... --out table.json\n");
     return;
   }
-  const nlohmann::json table = load_table(outcome.table_path);
-  const std::string markdown_path = (std::filesystem::path(outcome.study_dir) / "table.md").string();
-  write_file_atomically(markdown_path, table_markdown(table));
-  std::printf("  wrote %s and %s\n", outcome.table_path.c_str(), markdown_path.c_str());
+  std::printf("  wrote %s and %s\n", outcome.table_path.c_str(), write_markdown_beside(outcome.table_path).c_str());
+}
+
+void merge_shards(const std::vector<std::string>& shard_dirs, const std::string& table_path) {
+  if (markdown_path_beside(table_path) == table_path) {
+    throw std::invalid_argument("merge --out " + table_path +
+                                ": name the table file.json; its Markdown goes beside it");
+  }
+  merge_studies(shard_dirs, table_path);
+  std::printf("wrote %s and %s\n", table_path.c_str(), write_markdown_beside(table_path).c_str());
 }
 
 void print_catalogue(const char* title, const std::vector<std::pair<std::string, std::string>>& entries) {
@@ -89,7 +107,7 @@ void add_run_commands(CLI::App& app) {
       ->capture_default_str();
   run_cmd->add_option("--shard", run_options->shard, "run shard i of N (0 <= i < N), e.g. for a Slurm job array")
       ->capture_default_str();
-  run_cmd->add_flag("--quiet", run_options->quiet, "no progress bar");
+  run_cmd->add_flag("--quiet", run_options->quiet, "no progress on standard error");
   run_cmd
       ->add_option("--gains", run_options->gains,
                    "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
@@ -108,11 +126,8 @@ void add_run_commands(CLI::App& app) {
   merge->add_option("shards", *merge_dirs, "the OUT/NAME directories of the shards")
       ->required()
       ->check(CLI::ExistingDirectory);
-  merge->add_option("--out", *merge_out, "the table file to write")->required();
-  merge->callback([merge_dirs, merge_out] {
-    merge_studies(*merge_dirs, *merge_out);
-    std::printf("wrote %s\n", merge_out->c_str());
-  });
+  merge->add_option("--out", *merge_out, "the table file to write (its Markdown goes beside it, as .md)")->required();
+  merge->callback([merge_dirs, merge_out] { merge_shards(*merge_dirs, *merge_out); });
 
   auto report_table = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand("report", "render a results table as Markdown on standard output");

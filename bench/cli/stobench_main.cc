@@ -6,8 +6,19 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bench/cli/commands.h"
+
+namespace {
+
+/// The subcommand that ran, for the message of a failed run: "merge" in "stobench: merge failed: ...".
+std::string command_name(const CLI::App& app) {
+  const std::vector<CLI::App*> parsed = app.get_subcommands();
+  return parsed.empty() ? std::string("command") : parsed.front()->get_name();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"stobench: velocity observers for mechanical systems with friction"};
@@ -19,6 +30,7 @@ int main(int argc, char** argv) {
   stobench::add_plant_commands(app);
   stobench::add_tune_commands(app);
   stobench::add_bench_report_commands(app);
+  stobench::add_slurm_commands(app);
   if (argc > 1 && argv[1][0] != '-') {
     try {
       app.get_subcommand(argv[1]);
@@ -48,7 +60,7 @@ int main(int argc, char** argv) {
     std::cerr << "stobench: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "stobench: run failed: " << e.what() << "\n";
+    std::cerr << "stobench: " << command_name(app) << " failed: " << e.what() << "\n";
     return 1;
   }
   return 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/io/progress_bar.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
 
@@ -30,8 +31,8 @@ struct StudyOptions {
   std::string out_dir = "results";
   int threads = 0;  ///< 0: every hardware thread
   Shard shard{};
-  bool progress = false;
-  const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT) to stop after the cells running now
+  ProgressStyle progress = ProgressStyle::kNone;  ///< how the cells done show on standard error
+  const std::atomic<bool>* stop = nullptr;        ///< set (e.g. by SIGINT) to stop after the cells running now
 };
 
 struct StudyOutcome {

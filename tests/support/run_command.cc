@@ -19,10 +19,4 @@ CommandResult run_command(const std::string& command_line) {
   return result;
 }
 
-std::string shell_quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 }  // namespace stobench::testing

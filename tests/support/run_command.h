@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "bench/io/shell_quote.h"
+
 namespace stobench::testing {
 
 struct CommandResult {
@@ -14,6 +16,6 @@ struct CommandResult {
 CommandResult run_command(const std::string& command_line);
 
 /// Quotes a string for the shell.
-std::string shell_quote(const std::string& text);
+using stobench::shell_quote;
 
 }  // namespace stobench::testing

@@ -182,6 +182,57 @@ TEST(StudyRunner, MergedShardsGiveTheSingleRunTable) {
   for (const fs::path& d : {single, shard0, shard1}) fs::remove_all(d);
 }
 
+TEST(StudyRunner, MergeOnTheCommandLineWritesTheMarkdownAsRunDoes) {
+  const Scenario s = parse_scenario(small_study("merge_markdown"), "inline");
+  const fs::path shard0 = fresh_dir("md_shard0"), shard1 = fresh_dir("md_shard1"), joined = fresh_dir("md_joined");
+  const StudyOutcome first = run(s, shard0, 1, {0, 2});
+  const StudyOutcome second = run(s, shard1, 1, {1, 2});
+  const std::string merge_command = std::string(STOBENCH_BINARY) + " merge " + testing::shell_quote(first.study_dir) +
+                                    " " + testing::shell_quote(second.study_dir) + " --out ";
+  const fs::path table = joined / "merge_markdown" / "table.json";
+  const testing::CommandResult r = testing::run_command(merge_command + testing::shell_quote(table.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path markdown = joined / "merge_markdown" / "table.md";
+  EXPECT_NE(r.output.find("wrote " + table.string() + " and " + markdown.string()), std::string::npos) << r.output;
+  std::ifstream in(markdown);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, table_markdown(load_table(table.string())));
+  // A Markdown name for the table would overwrite it with its own rendering: refused.
+  const testing::CommandResult md = testing::run_command(merge_command + testing::shell_quote(markdown.string()));
+  EXPECT_EQ(md.exit_code, 2) << md.output;
+  EXPECT_NE(md.output.find("name the table file.json"), std::string::npos) << md.output;
+  // A failure names merge, not run.
+  std::ofstream(joined / "not_a_directory") << "x";
+  const testing::CommandResult blocked =
+      testing::run_command(merge_command + testing::shell_quote((joined / "not_a_directory" / "table.json").string()));
+  EXPECT_EQ(blocked.exit_code, 1) << blocked.output;
+  EXPECT_NE(blocked.output.find("stobench: merge failed: cannot create directory"), std::string::npos)
+      << blocked.output;
+  for (const fs::path& d : {shard0, shard1, joined}) fs::remove_all(d);
+}
+
+TEST(StudyRunner, ProgressInALogIsALinePerTenthWithoutCarriageReturns) {
+  // run_command reads standard error through a pipe, as a batch job's log does.
+  const fs::path out = fresh_dir("progress_lines");
+  fs::create_directories(out);
+  const std::string scenario_path = (out / "s.json").string();
+  std::ofstream(scenario_path) << small_study("progress_lines").dump();
+  const testing::CommandResult r =
+      testing::run_command(std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) + " --out " +
+                           testing::shell_quote(out.string()) + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("progress_lines: 1/8 ("), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("progress_lines: 8/8 (100 %), "), std::string::npos) << r.output;
+  const testing::CommandResult quiet =
+      testing::run_command(std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(scenario_path) + " --out " +
+                           testing::shell_quote((out / "quiet").string()) + " --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_NE(quiet.output.find("0 resumed from disk, 8 run"), std::string::npos) << quiet.output;
+  EXPECT_EQ(quiet.output.find("/8 ("), std::string::npos) << quiet.output;
+  fs::remove_all(out);
+}
+
 TEST(StudyRunner, ResumesFromTheFinishedCellsAndRefusesAnotherStudy) {
   const Scenario s = parse_scenario(small_study("resume"), "inline");
   const fs::path out = fresh_dir("resume");
