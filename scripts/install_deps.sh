@@ -9,6 +9,7 @@ STOBENCH_DEBIAN_PACKAGES=(
   libgtest-dev libgmock-dev libcli11-dev
   python3 python3-matplotlib python3-numpy
   clang libclang-rt-14-dev clang-format
+  slurm-wlm munge
 )
 
 missing=()

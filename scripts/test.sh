@@ -5,6 +5,8 @@
 #   format     every C++ file formatted as .clang-format says (scripts/check_format.sh);
 #   release    the Release build (g++, the flags of the published numbers) and every test (ctest),
 #              the include-direction test among them;
+#   cluster    a study submitted with `stobench slurm` to a real, local one-node Slurm, its merged
+#              table checked against a single-machine run (tests/cluster/slurm_study_test.sh);
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
 #              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
 #              test (SANITIZE_EXCLUDE below), then each libFuzzer target of tests/fuzz for
@@ -73,6 +75,16 @@ begin_stage release "Release build (g++) and the whole suite"
 bash "$repo/scripts/build.sh" "$repo/build"
 run_ctest "$repo/build" release
 end_stage
+
+if [ "$quick" -eq 0 ]; then
+  begin_stage cluster "a study as a Slurm job array on a local one-node Slurm"
+  if bash "$repo/tests/cluster/slurm_study_test.sh" "$repo/build/bench/stobench"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+  fi
+  end_stage
+fi
 
 # Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in the release
 # stage, and the faster identification tests run its code under the sanitizers.
