@@ -2,7 +2,9 @@
 # `stobench slurm` against a real Slurm: one local node, its munged, slurmctld and slurmd started
 # here from a generated slurm.conf in a temporary directory. It submits tests/cluster/small_study.json
 # as a 3-task array with its merge job and passes when
-#   - the merged table's rows are byte-identical to a single-machine run, and its table.md too;
+#   - a task that fails (its output directory cannot be created) makes Slurm cancel the merge job;
+#   - resubmitting that task alone (--tasks) runs it and the merge, and the merged table's rows are
+#     byte-identical to a single-machine run, and its table.md too;
 #   - after one cell of one shard is lost, the same command reruns that cell only, and the table
 #     merged again is the same.
 # Every daemon it starts is stopped by process id on exit, and the temporary directory removed.
@@ -129,10 +131,12 @@ node_idle() { [ "$(sinfo -h -n "$node" -o %T)" = "idle" ]; }
 wait_until "${daemon_pids[-1]}" 30 node_idle || fail_with_log slurmd "did not register its node as idle"
 
 out="$work/out"
-# Submits the study as stobench slurm does for a user, and waits for its jobs to leave the queue.
+# Submits the study as a user does, with the stobench slurm options $1 (word-split), waits for its
+# jobs to leave the queue and checks that the merge job ended in state $2. Sets last_array.
 submit_and_wait() {
-  local submitted
-  submitted="$(cd / && "$binary" slurm "$scenario" --shards 3 --out "$out" -- --time=5)"
+  local options="$1" merge_state="$2" submitted
+  # shellcheck disable=SC2086
+  submitted="$(cd / && "$binary" slurm "$scenario" --shards 3 --out "$out" $options -- --time=5)"
   echo "$submitted"
   local array merge
   read -r array merge < <(sed -nE 's/.*job array ([0-9]+) .* merge job ([0-9]+) .*/\1 \2/p' <<<"$submitted") || true
@@ -146,14 +150,17 @@ submit_and_wait() {
     fi
     sleep 0.5
   done
-  if ! scontrol show job "$merge" | grep -q 'JobState=COMPLETED'; then
+  if ! scontrol show job "$merge" | grep -q "JobState=$merge_state"; then
     scontrol show job "$array" >&2 || true
     scontrol show job "$merge" >&2 || true
     tail -n 20 "$out"/slurm/*.log >&2 || true
-    fail "the merge job $merge did not complete"
+    fail "the merge job $merge did not end $merge_state"
   fi
   last_array="$array"
 }
+
+# The log of task $1 of the last array.
+task_log() { cat "$out/slurm/$study-${last_array}_$1.log"; }
 
 # The rows of two tables, every number compared as written: exit 1 and the first difference if not.
 same_rows() {
@@ -169,23 +176,34 @@ EOF
 }
 
 started="$(date +%s)"
-submit_and_wait
-"$binary" run "$scenario" --out "$work/single" --quiet >/dev/null
+# Task 1 fails: its output directory is a file. Slurm cancels the merge.
+mkdir -p "$out/shards"
+touch "$out/shards/1"
+submit_and_wait "" CANCELLED
+task_log 1 | grep -q "stobench: run failed: cannot create directory" || fail "task 1 did not fail: $(task_log 1)"
 merged="$out/$study/table.json"
+[ ! -e "$merged" ] || fail "a table was merged although task 1 failed"
+
+# The failed task alone, resubmitted: it runs, then the merge.
+rm "$out/shards/1"
+submit_and_wait "--tasks 1" COMPLETED
+[ ! -e "$out/slurm/$study-${last_array}_0.log" ] || fail "--tasks 1 ran task 0 too"
+task_log 1 | grep -q "2 cells in this shard, 0 resumed from disk, 2 run" || fail "task 1 did not run: $(task_log 1)"
+"$binary" run "$scenario" --out "$work/single" --quiet >/dev/null
 [ -f "$merged" ] || fail "no merged table at $merged"
 same_rows "$merged" "$work/single/$study/table.json" || fail "the merged rows differ from the single-machine run"
 cmp "$out/$study/table.md" "$work/single/$study/table.md" || fail "the merged table.md differs from the single run's"
-echo "$name: the 3-task array and its merge give the single-machine rows ($(($(date +%s) - started)) s)"
+echo "$name: a failed task cancels the merge; rerun alone, the merged rows are the single-machine rows ($(($(date +%s) - started)) s)"
 
 # A lost cell: the same command reruns it, and only it.
-lost="$(find "$out/shards/1/$study/cells" -name '*.json' | sort | head -n 1)"
+lost="$(find "$out/shards/0/$study/cells" -name '*.json' | sort | head -n 1)"
 rm "$lost" "$merged"
-submit_and_wait
-grep -q "2 cells in this shard, 1 resumed from disk, 1 run" "$out/slurm/$study-${last_array}_1.log" ||
-  fail "task 1 did not rerun only the lost cell: $(cat "$out/slurm/$study-${last_array}_1.log")"
-for task in 0 2; do
-  grep -q "2 cells in this shard, 2 resumed from disk, 0 run" "$out/slurm/$study-${last_array}_$task.log" ||
-    fail "task $task reran finished cells: $(cat "$out/slurm/$study-${last_array}_$task.log")"
+submit_and_wait "" COMPLETED
+task_log 0 | grep -q "2 cells in this shard, 1 resumed from disk, 1 run" ||
+  fail "task 0 did not rerun only the lost cell: $(task_log 0)"
+for task in 1 2; do
+  task_log "$task" | grep -q "2 cells in this shard, 2 resumed from disk, 0 run" ||
+    fail "task $task reran finished cells: $(task_log "$task")"
 done
 same_rows "$merged" "$work/single/$study/table.json" || fail "the rows merged after the rerun differ"
 echo "$name: passed; a resubmission reran only the lost cell ($(($(date +%s) - started)) s of jobs)"
