@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,6 +75,30 @@ std::string merge_script(const StudyPaths& p) {
          " --out " + shell_quote(p.merged_table().string()) + "\n";
 }
 
+/// Checks that --tasks, in sbatch's --array syntax (1,4-5; 0-7:2 every second; %2 at most two at
+/// once), names only tasks of the study's shards.
+void check_tasks(const std::string& spec, int shards) {
+  const std::string fix = "; give tasks 0 to " + std::to_string(shards - 1) + " as sbatch --array does, e.g. 1,4-5";
+  const std::regex item(R"((\d{1,9})(?:-(\d{1,9})(?::\d{1,9})?)?)");
+  const std::size_t percent = spec.find('%');
+  if (percent != std::string::npos && !std::regex_match(spec.substr(percent + 1), std::regex(R"(\d{1,9})"))) {
+    throw std::invalid_argument("--tasks " + spec + ": expected %K, a number of tasks at once, at the end" + fix);
+  }
+  if (percent == 0 || spec.empty()) throw std::invalid_argument("--tasks " + spec + ": names no task" + fix);
+  std::stringstream items(spec.substr(0, percent));
+  for (std::string text; std::getline(items, text, ',');) {
+    std::smatch m;
+    if (!std::regex_match(text, m, item))
+      throw std::invalid_argument("--tasks " + spec + ": bad item \"" + text + "\"" + fix);
+    const long first = std::stol(m[1]);
+    const long last = m[2].matched ? std::stol(m[2]) : first;
+    if (first > last || last >= shards) {
+      throw std::invalid_argument("--tasks " + spec + ": \"" + text + "\" is not a range of the " +
+                                  std::to_string(shards) + " tasks" + fix);
+    }
+  }
+}
+
 /// Runs sbatch --parsable with these arguments and returns the job id it prints; sbatch's own
 /// messages go to standard error as they are.
 std::string sbatch(const std::vector<std::string>& arguments) {
@@ -109,6 +135,7 @@ void submit(const SlurmOptions& o) {
   write_file_atomically(merge_path, merge_script(paths));
 
   const std::string tasks = o.tasks.empty() ? "0-" + std::to_string(o.shards - 1) : o.tasks;
+  check_tasks(tasks, o.shards);
   std::vector<std::string> array_arguments = {"--array=" + tasks, "--job-name=stobench-" + paths.name,
                                               "--output=" + (paths.slurm_dir() / (paths.name + "-%A_%a.log")).string()};
   array_arguments.insert(array_arguments.end(), o.sbatch_options.begin(), o.sbatch_options.end());

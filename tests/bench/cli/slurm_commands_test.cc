@@ -47,10 +47,12 @@ fs::path fake_slurm(const std::string& name, int exit_code = 0) {
   return base;
 }
 
+/// stobench slurm run in base, with a copy of the scenario and the output named relatively there.
 testing::CommandResult submit(const fs::path& base, const std::string& arguments) {
-  return testing::run_command("cd / && PATH=" + shell_quote((base / "bin").string()) + ":\"$PATH\" " +
-                              std::string(STOBENCH_BINARY) + " slurm " + shell_quote(kScenario) + " --out " +
-                              shell_quote((base / "out").string()) + " " + arguments);
+  fs::copy_file(kScenario, base / "study.json", fs::copy_options::overwrite_existing);
+  return testing::run_command("cd " + shell_quote(base.string()) + " && PATH=" + shell_quote((base / "bin").string()) +
+                              ":\"$PATH\" " + std::string(STOBENCH_BINARY) + " slurm study.json --out out " +
+                              arguments);
 }
 
 std::vector<std::string> lines_of(const fs::path& path) {
@@ -118,6 +120,19 @@ TEST(SlurmCommand, TasksRestrictsTheArrayToTheTasksToRerun) {
   const std::vector<std::string> calls = lines_of(base / "sbatch.log");
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_TRUE(has(calls[0], "--array=1 ")) << calls[0];
+  fs::remove_all(base);
+}
+
+TEST(SlurmCommand, TasksOutsideTheShardsAreRefusedBeforeAnythingIsSubmitted) {
+  const fs::path base = fake_slurm("bad_tasks");
+  for (const char* tasks : {"3", "0-3", "2-1", "1,,2", "a", "0-2%x", "%2", "99999999999"}) {
+    const testing::CommandResult r = submit(base, std::string("--shards 3 --tasks ") + shell_quote(tasks));
+    EXPECT_EQ(r.exit_code, 2) << tasks << "\n" << r.output;
+    EXPECT_TRUE(has(r.output, std::string("--tasks ") + tasks + ": ")) << r.output;
+    EXPECT_TRUE(has(r.output, "give tasks 0 to 2 as sbatch --array does")) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(base / "sbatch.log"));
+  ASSERT_EQ(submit(base, "--shards 3 --tasks 0-2:2%1").exit_code, 0);  // a step and a limit are Slurm's too
   fs::remove_all(base);
 }
 
