@@ -181,6 +181,9 @@ mkdir -p "$out/shards"
 touch "$out/shards/1"
 submit_and_wait "" CANCELLED
 task_log 1 | grep -q "stobench: run failed: cannot create directory" || fail "task 1 did not fail: $(task_log 1)"
+# The README's way to find the tasks that did not finish.
+unfinished="$(grep -L "this shard is done" "$out/slurm/$study-${last_array}"_*.log)"
+[ "$unfinished" = "$out/slurm/$study-${last_array}_1.log" ] || fail "grep -L found the logs '$unfinished', not task 1's"
 merged="$out/$study/table.json"
 [ ! -e "$merged" ] || fail "a table was merged although task 1 failed"
 
