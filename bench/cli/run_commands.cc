@@ -82,7 +82,7 @@ void run(const RunOptions& o) {
 void merge_shards(const std::vector<std::string>& shard_dirs, const std::string& table_path) {
   if (markdown_path_beside(table_path) == table_path) {
     throw std::invalid_argument("merge --out " + table_path +
-                                ": name the table file.json; its Markdown goes beside it");
+                                ": give the table a .json name; its Markdown goes beside it as .md");
   }
   merge_studies(shard_dirs, table_path);
   std::printf("wrote %s and %s\n", table_path.c_str(), write_markdown_beside(table_path).c_str());

@@ -200,7 +200,7 @@ TEST(StudyRunner, MergeOnTheCommandLineWritesTheMarkdownAsRunDoes) {
   // A Markdown name for the table would overwrite it with its own rendering: refused.
   const testing::CommandResult md = testing::run_command(merge_command + testing::shell_quote(markdown.string()));
   EXPECT_EQ(md.exit_code, 2) << md.output;
-  EXPECT_NE(md.output.find("name the table file.json"), std::string::npos) << md.output;
+  EXPECT_NE(md.output.find("give the table a .json name"), std::string::npos) << md.output;
   // A failure names merge, not run.
   std::ofstream(joined / "not_a_directory") << "x";
   const testing::CommandResult blocked =
