@@ -166,7 +166,7 @@ void add_slurm_commands(CLI::App& app) {
   slurm->add_option("scenario", o->scenario, "the scenario JSON file")->required()->check(CLI::ExistingFile);
   slurm->add_option("--shards", o->shards, "the number of array tasks, each a shard of the study")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   slurm->add_option("--out", o->out, "output directory on storage every node sees")->required();
   slurm->add_option("--tasks", o->tasks, "submit only these array tasks, e.g. 1,4-5 (default: all)");
   slurm->add_option("sbatch_options", o->sbatch_options, "after --: options for sbatch, e.g. -- --time=1:00:00");
