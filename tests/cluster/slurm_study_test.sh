@@ -29,7 +29,7 @@ study="cluster_small_study"
 
 # Everything lives under one temporary directory. munged wants the directory of its socket to be
 # searchable by everyone, and its key readable by root only.
-work="$(mktemp -d /tmp/stobench-slurm.XXXXXX)"
+work="$(mktemp -d "${TMPDIR:-/tmp}/stobench-slurm.XXXXXX")"
 chmod 755 "$work"
 mkdir -p "$work/run" "$work/log" "$work/state" "$work/spool" "$work/munge"
 chmod 700 "$work/munge"
