@@ -37,7 +37,10 @@ daemon_pids=()
 job_ids=()
 cleanup() {
   local status=$?
-  if [ ${#job_ids[@]} -gt 0 ]; then scancel "${job_ids[@]}" 2>/dev/null || true; fi
+  if [ ${#job_ids[@]} -gt 0 ]; then  # jobs left running (a failure, a timeout) end before slurmd
+    scancel "${job_ids[@]}" 2>/dev/null || true
+    for _ in $(seq 50); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.2; done
+  fi
   local i pid
   for ((i = ${#daemon_pids[@]} - 1; i >= 0; i--)); do  # slurmd, slurmctld, then munged
     pid="${daemon_pids[$i]}"
@@ -50,6 +53,7 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
+trap 'exit 130' INT TERM
 
 # The last lines of a daemon's log and of what it printed, then a failure.
 fail_with_log() {
@@ -146,6 +150,7 @@ submit_and_wait() {
   while [ -n "$(squeue -h -j "$array,$merge" 2>/dev/null)" ]; do
     if [ "$(date +%s)" -ge "$deadline" ]; then
       squeue >&2 || true
+      tail -n 20 "$out"/slurm/*.log >&2 || true
       fail_with_log slurmctld "jobs $array and $merge still queued after $timeout_seconds s"
     fi
     sleep 0.5
