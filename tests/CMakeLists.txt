@@ -75,3 +75,11 @@ stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME IncludeDirection.EveryIncludeFollowsTheRoomTable
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_direction_test.py ${PROJECT_SOURCE_DIR})
+
+# Every figure of bench/plots, rendered from results/ and checked from matplotlib's layout. The
+# figures are drawn by Debian's python3 (python3-matplotlib, scripts/install_deps.sh), as in
+# scripts/demo.sh: a python3 earlier on PATH may lack matplotlib.
+set(STOBENCH_PLOT_PYTHON /usr/bin/python3 CACHE FILEPATH "the python3 with matplotlib that draws the figures")
+add_test(NAME Figures.EveryFigureIsLegible
+         COMMAND ${STOBENCH_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/plots/figure_layout_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Figures.EveryFigureIsLegible PROPERTIES TIMEOUT 300)

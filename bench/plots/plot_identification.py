@@ -3,7 +3,7 @@
 
 Usage: plot_identification.py ID_JSON [PNG]
   reads ID_JSON (stobench identify --out) and the fit trace next to it (<stem>_fit.csv), and
-  writes PNG (default <stem>_fit.png): measured vs simulated position on the sliding segments
+  writes PNG (default <stem>_fit.png, and the same name in .pdf): measured vs simulated position on the sliding segments
   the simulation-error fit used, the residuals, and the fitted friction law.
 """
 import csv
@@ -12,12 +12,7 @@ import math
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-PNG_METADATA = {"Software": None}  # keep the files identical across reruns
+import figure_style as style
 
 
 def cell(value):
@@ -50,27 +45,22 @@ def plot_identification(id_path, png_path=None):
     png_path = Path(png_path) if png_path else id_path.with_name(id_path.stem + "_fit.png")
     t = fit["t"]
 
-    fig, (ax_q, ax_r, ax_f) = plt.subplots(3, 1, figsize=(7, 8.5))
-    ax_q.plot(t, fit["y"], color="0.6", lw=2.5, label="measured y")
-    ax_q.plot(t, fit["q_simulated"], color="tab:red", lw=0.9, label="simulated q (sliding segments)")
+    fig, (ax_q, ax_r, ax_f) = style.figure(style.COLUMN, 5.4, nrows=3)
+    ax_q.plot(t, fit["y"], color=style.REFERENCE_COLOUR, lw=2.0, label="measured y")
+    ax_q.plot(t, fit["q_simulated"], color=style.TRUTH_COLOUR, lw=0.7, label="simulated q (sliding segments)")
     ax_q.set_ylabel("position [rad]")
-    ax_q.legend(loc="best", fontsize=8)
-    ax_q.set_title(f"friction identification: {doc['results']['options']['model']}, "
+    ax_q.legend(loc="best")
+    ax_q.set_title(f"identified {doc['results']['options']['model']}: "
                    f"f+ = {joint['f_plus']['value']:.4g} (k = {joint['f_plus']['k_sigma']:g} σ)")
-    ax_r.plot(t, fit["residual"], color="tab:blue", lw=0.5)
+    ax_r.plot(t, fit["residual"], color=style.TRUTH_COLOUR, lw=0.5)
     ax_r.set_ylabel("q_sim − y [rad]")
     ax_r.set_xlabel("t [s]")
     vmax = joint["f_plus"]["velocity_range"]
     vs = [vmax * (i / 200.0 - 1.0) for i in range(401)]
-    ax_f.plot(vs, [friction_force(joint["model"], v) for v in vs], color="tab:green")
+    ax_f.plot(vs, [friction_force(joint["model"], v) for v in vs], color=style.TRUTH_COLOUR)
     ax_f.set_xlabel("velocity [rad/s]")
     ax_f.set_ylabel("fitted friction P(v) [N m]")
-    for ax in (ax_q, ax_r, ax_f):
-        ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=120, metadata=PNG_METADATA)
-    plt.close(fig)
-    print(f"wrote {png_path}")
+    print(f"wrote {style.save(fig, png_path.with_suffix(''))}")
 
 
 if __name__ == "__main__":

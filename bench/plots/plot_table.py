@@ -2,80 +2,160 @@
 """Figures of a results table (stobench/table/v2), rendered from the JSON alone.
 
 Usage: plot_table.py TABLE.json [OUT_DIR]
-  <study>_errors.png       with one swept parameter: median velocity and position error after
-                           convergence against it, per estimator (5-95 % band shaded)
-  <study>_convergence.png  convergence time per estimator: median with the 5 % and 95 % quantiles,
-                           per grid point
+  <study>_errors.{png,pdf}       median RMS velocity and position error after convergence per
+                                 estimator (5-95 % band shaded): against the swept parameter, in one
+                                 panel per value of a second swept parameter if there is one
+  <study>_convergence.{png,pdf}  median velocity convergence time (5-95 % band) and the fraction of
+                                 runs that converged, per estimator: against the swept parameter(s)
+                                 as above, or one line per estimator without a sweep
+  figures.md                     one caption per figure, and why a figure is not drawn (a figure
+                                 that would carry no information is left out)
+Axis names and units come from the scenario in the table (its sweep's "label" and "unit", its
+"units"; docs/scenario.md); colours and sizes from figure_style.py.
 """
 import json
+import math
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-PNG_METADATA = {"Software": None}
+import figure_style as style
 
 
 def value(summary, field):
     v = summary.get(field)
-    return float("nan") if v is None else v
+    return math.nan if v is None else v
+
+
+def quantiles(row, block, field):
+    s = row[block][field]
+    return value(s, "median"), value(s, "q05"), value(s, "q95")
+
+
+class NotDrawn(Exception):
+    """A figure that would carry no information; the message says why, for figures.md."""
+
+
+def sweep_layout(table):
+    """(x axis, facet axis or None) as (path, label) pairs; NotDrawn if the sweep has no such layout."""
+    axes = style.sweep_axes(table)
+    if not axes:
+        return None, None
+    if len(axes) > 2:
+        raise NotDrawn(f"the sweep has {len(axes)} parameters; a figure shows one, or two as panels")
+    counts = [len({r["parameters"][path] for r in table["rows"]}) for path, _ in axes]
+    if len(axes) == 2 and counts[1] > counts[0]:
+        axes.reverse()  # the axis with more values runs along x, the other one names the panels
+    return axes[0], (axes[1] if len(axes) == 2 else None)
+
+
+def facet_values(table, facet):
+    return sorted({r["parameters"][facet[0]] for r in table["rows"]}) if facet else [None]
+
+
+def draw_sweep(table, panels, title, stem):
+    """One row of panels per (y label, row -> (median, q05, q95), log y) of PANELS, one column per
+    value of the facet axis; x is the swept parameter. Returns the PNG path."""
+    (x_path, x_label), facet = sweep_layout(table)
+    columns = facet_values(table, facet)
+    styles = style.estimator_styles(table)
+    fig, axes, legend_ax = style.figure_with_legend(style.PAGE if facet or len(panels) > 1 else style.COLUMN,
+                                                    1.9 * (len(panels) if facet else 1) + 0.9,
+                                                    len(panels) if facet else 1,
+                                                    len(columns) if facet else len(panels))
+    grid = axes if facet else axes.T  # grid[panel][column]
+    xs = [r["parameters"][x_path] for r in table["rows"]]
+    for p, (y_label, get, log_y) in enumerate(panels):
+        for c, facet_value in enumerate(columns):
+            ax = grid[p][c]
+            for label, kw in styles.items():
+                mine = sorted((r for r in table["rows"] if r["estimator"] == label and
+                               (facet is None or r["parameters"][facet[0]] == facet_value)),
+                              key=lambda r: r["parameters"][x_path])
+                x = [r["parameters"][x_path] for r in mine]
+                med, lo, hi = zip(*(get(r) for r in mine))
+                ax.plot(x, med, label=label, **kw)
+                ax.fill_between(x, lo, hi, color=kw["color"], alpha=0.12, linewidth=0)
+            if style.spans_decades(xs):
+                ax.set_xscale("log")
+            if log_y:
+                ax.set_yscale("log")
+            if facet:
+                ax.set_title(f"{facet[1]} = {facet_value:g}")
+            if c == 0:
+                ax.set_ylabel(y_label)
+            if p == len(panels) - 1 or not facet:
+                ax.set_xlabel(x_label)
+    style.legend_below(legend_ax, grid[0][0])
+    fig.suptitle(title)
+    return style.save(fig, stem)
+
+
+def error_panels(table):
+    unit = style.position_unit(table)
+    return [(style.with_unit("RMS velocity error", unit and f"{unit}/s"),
+             lambda r: quantiles(r, "velocity", "rms_after_convergence"), True),
+            (style.with_unit("RMS position error", unit), lambda r: quantiles(r, "position", "rms_after_convergence"),
+             True)]
 
 
 def plot_errors(table, out):
-    rows = table["rows"]
-    keys = sorted({k for r in rows for k in r["parameters"]})
-    if len(keys) != 1:
-        return None
-    key = keys[0]
-    estimators = list(dict.fromkeys(r["estimator"] for r in rows))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, block, label in ((axes[0], "velocity", "RMS |e2| after convergence"),
-                             (axes[1], "position", "RMS |e1| after convergence")):
-        for name in estimators:
-            mine = sorted((r for r in rows if r["estimator"] == name), key=lambda r: r["parameters"][key])
-            x = [r["parameters"][key] for r in mine]
-            s = [r[block]["rms_after_convergence"] for r in mine]
-            line, = ax.plot(x, [value(v, "median") for v in s], "o-", label=name, markersize=3)
-            ax.fill_between(x, [value(v, "q05") for v in s], [value(v, "q95") for v in s], color=line.get_color(),
-                            alpha=0.15)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(key)
-        ax.set_ylabel(label)
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7)
-    fig.suptitle(f"{table['study']}: error after convergence (median, 5-95 % band; gaps: not converged)")
-    fig.tight_layout()
-    path = out / f"{table['study']}_errors.png"
-    fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-    plt.close(fig)
-    return path
+    if not style.sweep_axes(table):
+        raise NotDrawn("no sweep: the errors are in the table, one line per estimator")
+    if not any(math.isfinite(quantiles(r, "velocity", "rms_after_convergence")[0]) for r in table["rows"]):
+        raise NotDrawn("no estimator converged at any grid point, so no error after convergence exists")
+    path = draw_sweep(table, error_panels(table), f"{table['study']}: error after convergence",
+                      out / f"{table['study']}_errors")
+    return path, ("Median RMS velocity and position error after convergence over "
+                  f"{table['seeds']['count']} seed(s), 5-95 % band shaded; a gap is a grid point where the "
+                  "estimator did not converge.")
+
+
+def converged_percent(row):
+    return (100 * row["converged_fraction"],) * 3
+
+
+def convergence_times(row):
+    return quantiles(row, "velocity", "convergence_time")
 
 
 def plot_convergence(table, out):
     rows = table["rows"]
-    labels = [r["estimator"] + (f" @{r['grid_index']}" if table["grid_size"] > 1 else "") for r in rows]
-    t = [r["velocity"]["convergence_time"] for r in rows]
-    med = [value(s, "median") for s in t]
-    lo = [m - value(s, "q05") for m, s in zip(med, t)]
-    hi = [value(s, "q95") - m for m, s in zip(med, t)]
-    fig, ax = plt.subplots(figsize=(max(6, 0.35 * len(rows)), 4.2))
-    ax.errorbar(range(len(rows)), med, yerr=[lo, hi], fmt="o", capsize=3)
+    times = [t for r in rows for t in style.finite(convergence_times(r))]
+    band = table["scenario"].get("metrics", {}).get("velocity_band")
+    if times and max(times) == 0 and all(r["converged_fraction"] == 1 for r in rows):
+        raise NotDrawn("every estimator converged at t = 0 in every run (its velocity error started inside "
+                       f"the band of {band:g}): convergence times do not separate the estimators here")
+    if not times:
+        raise NotDrawn("no estimator converged in any run")
+    stem = out / f"{table['study']}_convergence"
+    caption = (f"Median velocity convergence time (the last entry into the band of {band:g} for good) over "
+               f"{table['seeds']['count']} seed(s), 5-95 % band, and the percentage of runs that converged.")
+    log_t = style.spans_decades(times)
+    if style.sweep_axes(table):
+        panels = [("convergence time [s]", convergence_times, log_t)]
+        if all(r["converged_fraction"] == 1 for r in rows):
+            caption += " Every run converged."
+        else:
+            panels.append(("runs converged [%]", converged_percent, False))
+        return draw_sweep(table, panels, f"{table['study']}: velocity convergence", stem), caption
+    styles = style.estimator_styles(table)
+    fig, ax = style.figure(style.COLUMN, 0.9 + 0.17 * len(rows))
     for i, r in enumerate(rows):
-        ax.annotate(f"{100 * r['converged_fraction']:.0f}%", (i, 0), xytext=(0, -14), textcoords="offset points",
-                    ha="center", fontsize=6, xycoords=("data", "axes fraction"))
-    ax.set_xticks(range(len(rows)), labels, rotation=60, ha="right", fontsize=7)
-    ax.set_ylabel("velocity convergence time [s]")
-    ax.set_title(f"{table['study']}: convergence time (median, 5 % and 95 %; % converged below)")
-    ax.grid(True, axis="y", alpha=0.3)
-    fig.tight_layout()
-    path = out / f"{table['study']}_convergence.png"
-    fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-    plt.close(fig)
-    return path
+        med, lo, hi = convergence_times(r)
+        kw = styles[r["estimator"]]
+        if math.isfinite(med):
+            ax.errorbar([med], [i], xerr=[[med - lo], [hi - med]], color=kw["color"], fmt="none", capsize=2)
+            ax.plot([med], [i], color=kw["color"], marker=kw["marker"], linestyle="none", label=r["estimator"])
+    ax.set_yticks(range(len(rows)), [r["estimator"] + ("" if r["converged_fraction"] == 1 else
+                                                        f" ({100 * r['converged_fraction']:.0f} % conv.)")
+                                      for r in rows])
+    ax.invert_yaxis()
+    if log_t:
+        ax.set_xscale("log")
+    ax.set_xlabel("velocity convergence time [s]")
+    ax.grid(False, axis="y")
+    fig.suptitle(f"{table['study']}: velocity convergence")
+    return style.save(fig, stem), caption + " A percentage after a name: below 100 % of the runs converged."
 
 
 def main():
@@ -88,10 +168,23 @@ def main():
             raise ValueError(f"expected schema stobench/table/v2, got {table.get('schema')!r}")
     except (OSError, ValueError) as e:
         sys.exit(f"plot_table: {table_path}: {e}")
-    out = Path(sys.argv[2]) if len(sys.argv) == 3 else table_path.parent
-    for path in (plot_errors(table, out), plot_convergence(table, out)):
-        if path:
+    render(table, Path(sys.argv[2]) if len(sys.argv) == 3 else table_path.parent)
+
+
+def render(table, out):
+    """Draws every figure of TABLE into OUT and writes OUT/figures.md; returns its lines."""
+    lines = [f"# Figures of {table['study']}", ""]
+    for name, plot in (("errors", plot_errors), ("convergence", plot_convergence)):
+        try:
+            path, caption = plot(table, out)
             print(f"  wrote {path}")
+            lines.append(f"- `{path.name}` (and `.pdf`): {caption}")
+        except NotDrawn as why:
+            for stale in (out / f"{table['study']}_{name}.png", out / f"{table['study']}_{name}.pdf"):
+                stale.unlink(missing_ok=True)
+            lines.append(f"- no {name} figure: {why}.")
+    (out / "figures.md").write_text("\n".join(lines) + "\n")
+    return lines
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 Usage: plot_tuned_gains.py TABLE.json GAINS_DIR [OUT_DIR]
   An estimator labelled L in the table is paired with the one labelled L_tuned (tuned by
   `stobench tune`, its file GAINS_DIR/L_tuned.gains.json). Writes, next to the table by default:
-  <study>_rule_vs_tuned.png  median RMS velocity error after convergence (5-95 % bars) and median
+  <study>_rule_vs_tuned.{png,pdf}  median RMS velocity error after convergence (5-95 % bars) and median
                              convergence time, rule against tuned, per estimator
   summary.md                 the same numbers, the tuned parameters and the tuner's held-out
                              objective, one row per estimator
@@ -14,12 +14,10 @@ import json
 import sys
 from pathlib import Path
 
-import matplotlib
+from matplotlib.patches import Patch
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import figure_style as style
 
-PNG_METADATA = {"Software": None}
 SUFFIX = "_tuned"
 
 
@@ -48,51 +46,44 @@ def fmt(v, digits=3):
 
 
 def plot(table, found, out):
-    names = [p[0] for p in found]
-    fig, axes = plt.subplots(2, 1, figsize=(max(8, 0.9 * len(names) + 2), 7.5), sharex=True)
-    width = 0.38
-    for ax, (block, field, label) in zip(axes, (("velocity", "rms_after_convergence", "RMS |e2| after convergence [rad/s]"),
-                                                ("velocity", "convergence_time", "convergence time of |e2| [s]"))):
-        for k, (which, color) in enumerate(((1, "tab:gray"), (2, "tab:blue"))):
-            xs, ys, lo, hi, missing = [], [], [], [], []
+    """Two panels side by side, one line of bars per estimator (its name on the left, readable)."""
+    colours = style.estimator_styles(table)
+    fig, axes = style.figure(style.PAGE, 0.9 + 0.26 * len(found), ncols=2, sharey=True)
+    height = 0.38
+    for ax, (block, field, label) in zip(axes, (("velocity", "rms_after_convergence", "RMS velocity error [rad/s]"),
+                                                ("velocity", "convergence_time", "velocity convergence time [s]"))):
+        for k, (which, look) in enumerate(((1, {"alpha": 0.45, "hatch": "////"}), (2, {}))):
+            ys, xs, lo, hi, bar_colours = [], [], [], [], []
             for i, p in enumerate(found):
                 row = p[which]
-                x = i + (k - 0.5) * width
-                y = median(row, block, field)
-                if y != y:
-                    missing.append(x)
+                y = i + (k - 0.5) * height
+                x = median(row, block, field)
+                frac = row["converged_fraction"]
+                note = "not converged" if x != x else (f"{frac:.0%} converged" if frac < 1 else "")
+                if note:
+                    ax.text(0.01, y, note, transform=ax.get_yaxis_transform(), va="center", fontsize=5.5)
+                if x != x:
                     continue
                 q05, q95 = quantiles(row, block, field)
-                xs.append(x)
                 ys.append(y)
-                lo.append(max(0.0, y - q05))
-                hi.append(max(0.0, q95 - y))
-            ax.bar(xs, ys, width, yerr=[lo, hi], color=color, capsize=2,
-                   label="rule" if which == 1 else "tuned (held-out seeds)")
-            for x in missing:
-                ax.text(x, 0.02, "not\nconverged", transform=ax.get_xaxis_transform(), ha="center", va="bottom",
-                        fontsize=6, color=color, rotation=90)
-        for i, p in enumerate(found):
-            for k, which in enumerate((1, 2)):
-                frac = p[which]["converged_fraction"]
-                if 0 < frac < 1:
-                    ax.text(i + (k - 0.5) * width, 1.0, f"{frac:.0%}", transform=ax.get_xaxis_transform(),
-                            ha="center", va="bottom", fontsize=6)
-        if block == "velocity" and field == "rms_after_convergence":
-            ax.set_yscale("log")
-        ax.set_ylabel(label)
-        ax.grid(True, axis="y", which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[1].set_xlim(-0.6, len(names) - 0.4)  # room for the labels of missing bars at both ends
-    axes[1].set_xticks(range(len(names)))
-    axes[1].set_xticklabels(names, rotation=30, ha="right", fontsize=8)
-    fig.suptitle(f"{table['study']}: every estimator at its tuning rule and at tuned gains "
-                 f"(medians over {table['seeds']['count']} seeds, 5-95 % bars)", fontsize=10)
-    fig.tight_layout()
-    path = out / f"{table['study']}_rule_vs_tuned.png"
-    fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-    plt.close(fig)
-    return path
+                xs.append(x)
+                lo.append(max(0.0, x - q05))
+                hi.append(max(0.0, q95 - x))
+                bar_colours.append(colours[p[0]]["color"])
+            ax.barh(ys, xs, height, xerr=[lo, hi], color=bar_colours, edgecolor="white", linewidth=0.3, capsize=1.5,
+                    error_kw={"elinewidth": 0.6}, **look)
+        if field == "rms_after_convergence":
+            ax.set_xscale("log")
+        ax.set_xlabel(label)
+        ax.grid(True, axis="x", which="both")
+        ax.grid(False, axis="y")
+    axes[0].set_yticks(range(len(found)), [p[0] for p in found])
+    axes[0].invert_yaxis()
+    axes[1].legend(handles=[Patch(facecolor=style.REFERENCE_COLOUR, alpha=0.45, hatch="////", label="rule gains"),
+                            Patch(facecolor=style.REFERENCE_COLOUR, label="tuned gains")], loc="lower right")
+    fig.suptitle(f"{table['study']}: rule against tuned gains, on seeds the tuner did not see "
+                 f"(medians over {table['seeds']['count']} seeds, 5-95 % bars)")
+    return style.save(fig, out / f"{table['study']}_rule_vs_tuned")
 
 
 def summary(table, found, gains_dir, out):

@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""Every figure of bench/plots, rendered from the published files of results/ (and from small
+synthetic tables for what results/ does not hold), is legible: checked from matplotlib's own layout.
+
+Usage: figure_layout_test.py REPOSITORY_ROOT
+
+For each figure, after the renderer has laid it out:
+  - no two drawn labels (titles, axis labels, tick labels, legend entries, annotations) overlap:
+    their window extents intersect by at most OVERLAP_PX in either direction;
+  - no label reaches past the figure's edge by more than OVERLAP_PX;
+  - every label is horizontal or vertical (a slanted label's box is not its outline, so it could not
+    be checked, and slanted labels are what a figure falls back on when names do not fit);
+  - in a panel that compares (two or more labelled series), the series are not all one constant.
+And: a study whose estimators all converged at t = 0 gets no convergence figure, with the reason in
+its figures.md; a sweep over two parameters gets faceted figures. The checker itself is run on a
+figure made to fail, so a checker that sees nothing cannot pass.
+"""
+import copy
+import json
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import matplotlib.text
+
+# Half a pixel at the 100 dpi the layout is checked at: box edges that touch are not an overlap.
+OVERLAP_PX = 0.5
+
+ROOT = Path(sys.argv[1]).resolve() if len(sys.argv) == 2 else sys.exit(__doc__)
+sys.path.insert(0, str(ROOT / "bench" / "plots"))
+import figure_style  # noqa: E402
+import plot_figures  # noqa: E402
+import plot_identification  # noqa: E402
+import plot_table  # noqa: E402
+import plot_tuned_gains  # noqa: E402
+
+failures = []
+checked = []
+
+
+def drawn_texts(fig):
+    """The Text artists the renderer draws: visible, non-empty, and for ticks only the ticks in view."""
+    hidden = set()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            every = {id(label) for tick in axis.get_major_ticks() + axis.get_minor_ticks()
+                     for label in (tick.label1, tick.label2)}
+            shown = {id(label) for tick in axis._update_ticks() if ax.axison
+                     for label in (tick.label1, tick.label2) if label.get_visible()}
+            hidden |= every - shown
+            if not ax.axison:
+                hidden |= {id(axis.label), id(axis.offsetText)}
+    return [t for t in fig.findobj(matplotlib.text.Text)
+            if t.get_visible() and t.get_text().strip() and id(t) not in hidden
+            and (t.axes is None or t.axes.get_visible())]
+
+
+def layout_problems(fig):
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    problems = []
+    boxes = [(t, t.get_window_extent(renderer)) for t in drawn_texts(fig)]
+    width, height = fig.bbox.width, fig.bbox.height
+    for t, b in boxes:
+        if t.get_rotation() % 90:
+            problems.append(f"slanted label {t.get_text()!r} ({t.get_rotation():g} degrees)")
+        if b.x0 < -OVERLAP_PX or b.y0 < -OVERLAP_PX or b.x1 > width + OVERLAP_PX or b.y1 > height + OVERLAP_PX:
+            problems.append(f"label {t.get_text()!r} is clipped by the figure edge ({b.bounds} in {width}x{height})")
+    for i, (t, a) in enumerate(boxes):
+        for u, b in boxes[i + 1:]:
+            dx = min(a.x1, b.x1) - max(a.x0, b.x0)
+            dy = min(a.y1, b.y1) - max(a.y0, b.y0)
+            if dx > OVERLAP_PX and dy > OVERLAP_PX:
+                problems.append(f"labels {t.get_text()!r} and {u.get_text()!r} overlap ({dx:.1f} x {dy:.1f} px)")
+    for ax in fig.axes:
+        series = [line for line in ax.get_lines() if not line.get_label().startswith("_")]
+        if len(series) < 2:
+            continue
+        for coordinate in (0, 1):
+            values = [float(v) for line in series for v in line.get_data()[coordinate] if v == v]
+            if values and max(values) == min(values):
+                problems.append(f"panel {ax.get_title() or ax.get_ylabel()!r} compares {len(series)} series that are all "
+                                f"{'xy'[coordinate]} = {values[0]:g}")
+    return problems
+
+
+def checking_save(fig, stem):
+    """Checks the figure, then writes its PNG (the PDF has the same layout; it is left out for time)."""
+    problems = layout_problems(fig)
+    checked.append(stem.name)
+    failures.extend(f"{stem.name}: {p}" for p in problems)
+    png = stem.with_suffix(".png")
+    fig.savefig(png)
+    figure_style.plt.close(fig)
+    return png
+
+
+figure_style.save = checking_save
+
+
+def expect(condition, message):
+    if not condition:
+        failures.append(message)
+
+
+def check_the_checker():
+    """A figure with two overlapping labels, a clipped title and constant series must be flagged."""
+    fig, ax = figure_style.plt.subplots(figsize=(2, 2))
+    ax.plot([0, 1], [1, 1], label="a")
+    ax.plot([0, 1], [1, 1], label="b")
+    ax.text(0.5, 0.5, "first label", transform=ax.transAxes)
+    ax.text(0.5, 0.5, "second label", transform=ax.transAxes)
+    ax.set_title("a title far too long for a figure two inches wide, so the edge clips it")
+    problems = layout_problems(fig)
+    figure_style.plt.close(fig)
+    for fragment in ("'first label' and 'second label' overlap", "is clipped", "all y = 1"):
+        expect(any(fragment in p for p in problems), f"the checker misses {fragment!r}: {problems}")
+
+
+def two_parameter_table(base):
+    """The noise study's table, with a second swept parameter whose values scale every error."""
+    table = copy.deepcopy(base)
+    table["study"] = "synthetic_two_parameters"
+    table["scenario"]["sweep"]["sampling.delta"] = {"values": [1e-4, 1e-3], "label": "sampling interval",
+                                                    "unit": "s"}
+    rows = []
+    for row in base["rows"]:
+        for k, delta in enumerate((1e-4, 1e-3)):
+            r = copy.deepcopy(row)
+            r["parameters"]["sampling.delta"] = delta
+            for block in ("velocity", "position"):
+                for s in r[block]["rms_after_convergence"], r[block]["convergence_time"]:
+                    for q in ("median", "q05", "q95"):
+                        if s[q] is not None:
+                            s[q] *= 1 + 4 * k
+            rows.append(r)
+    table["rows"] = rows
+    return table
+
+
+def converged_at_once_table(base):
+    table = copy.deepcopy(base)
+    table["study"] = "synthetic_converged_at_once"
+    for r in table["rows"]:
+        r["converged_fraction"] = 1.0
+        r["velocity"]["convergence_time"].update(median=0.0, q05=0.0, q95=0.0, mean=0.0, std=0.0)
+    return table
+
+
+def main():
+    started = time.monotonic()
+    check_the_checker()
+    results = ROOT / "results"
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        for name in ("paper_example", "theorem2", "discretizations", "stick_slip", "identification", "tuned_gains"):
+            shutil.copytree(results / name, work / name)
+        plot_figures.plot_paper_example(work / "paper_example")
+        plot_figures.plot_theorem2(work / "theorem2")
+        plot_figures.plot_discretizations(work / "discretizations")
+        plot_figures.plot_stick_slip(work / "stick_slip")
+        plot_identification.plot_identification(work / "identification" / "id.json")
+        plot_tuned_gains.main(["plot_tuned_gains.py", str(work / "tuned_gains" / "table.json"),
+                               str(work / "tuned_gains")])
+        tables = {p.parent.name: json.loads(p.read_text()) for p in sorted((results / "studies").glob("*/table.json"))}
+        expect(tables, f"no published study tables under {results / 'studies'}")
+        noise = tables["noise_sensitivity"]
+        tables["synthetic_two_parameters"] = two_parameter_table(noise)
+        tables["synthetic_converged_at_once"] = converged_at_once_table(noise)
+        for name, table in tables.items():
+            out = work / "studies" / name
+            out.mkdir(parents=True)
+            plot_table.render(table, out)
+            if table["scenario"].get("sweep"):
+                expect((out / f"{table['study']}_errors.png").exists(), f"{name}: a sweep and no error figure")
+        two = "synthetic_two_parameters"
+        expect((work / "studies" / two / f"{two}_convergence.png").exists(), f"{two}: no faceted convergence figure")
+        once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
+        expect("no convergence figure: every estimator converged at t = 0" in once,
+               f"a study converged at once: figures.md does not say why there is no convergence figure:\n{once}")
+        expect(not (work / "studies" / "synthetic_converged_at_once" /
+                    "synthetic_converged_at_once_convergence.png").exists(),
+               "a study converged at once got a convergence figure")
+    for f in failures:
+        print("FAIL:", f)
+    print(f"checked {len(checked)} figures in {time.monotonic() - started:.1f} s: {', '.join(checked)}")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
