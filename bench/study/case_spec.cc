@@ -165,6 +165,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   top.string("name");
   top.string("description", "");
   top.optional("seeds");  // read by parse_scenario
+  top.optional("units");  // read by parse_scenario, for figures and tables
   // The record of `run --identification` (bench/identification/identification_source.h): what was applied is
   // already in the estimators; kept for the reader.
   top.optional("identification");

@@ -19,15 +19,28 @@ struct SweepAxis {
   std::vector<double> values;
 };
 
+std::vector<double> number_list(const nlohmann::json& spec, const std::string& path) {
+  if (!spec.is_array()) throw JsonInputError(path, "expected a list of numbers, got " + json_snippet(spec));
+  if (spec.empty()) throw JsonInputError(path, "empty sweep: give at least one value");
+  std::vector<double> values;
+  for (std::size_t i = 0; i < spec.size(); ++i)
+    values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
+  return values;
+}
+
+/// An axis is a list of numbers, or an object of "values" (a list) or "from", "to", "count" and
+/// "spacing", with an optional "label" and "unit" that name the axis in figures and tables.
 std::vector<double> read_axis_values(const nlohmann::json& spec, const std::string& path) {
-  if (spec.is_array()) {
-    if (spec.empty()) throw JsonInputError(path, "empty sweep: give at least one value");
-    std::vector<double> values;
-    for (std::size_t i = 0; i < spec.size(); ++i)
-      values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
-    return values;
-  }
+  if (spec.is_array()) return number_list(spec, path);
   JsonObjectReader r(spec, path);
+  r.string("label", "");
+  r.string("unit", "");
+  if (const nlohmann::json* values = r.optional("values")) {
+    if (r.has("from") || r.has("to") || r.has("count") || r.has("spacing"))
+      throw JsonInputError(r.child_path("values"), "give either \"values\" or \"from\", \"to\" and \"count\"");
+    r.finish();
+    return number_list(*values, r.child_path("values"));
+  }
   const double from = r.number("from"), to = r.number("to");
   const long count = r.integer("count", 0, 1, kMaxGridPoints);
   if (count == 0) throw JsonInputError(r.child_path("count"), "missing; give the number of values (>= 1)");
@@ -119,6 +132,12 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     }
     s.base_seed = base.get<std::uint64_t>();
     s.seed_count = static_cast<int>(r.integer("count", 1, 1, kMaxSeeds));
+    r.finish();
+  }
+
+  if (const nlohmann::json* units = top.optional("units")) {
+    JsonObjectReader r(*units, top.child_path("units"));
+    r.string("position");
     r.finish();
   }
 

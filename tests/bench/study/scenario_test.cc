@@ -113,6 +113,39 @@ TEST(Scenario, SweepIsTheCartesianProductWithTheLastAxisFastest) {
   EXPECT_EQ(s.grid[4].overrides[0].first, "estimators[0].params.alpha");
 }
 
+TEST(Scenario, ASweepAxisMayCarryItsNameAndUnitAndTheScenarioItsPositionUnit) {
+  nlohmann::json j = minimal_scenario();
+  j["units"] = {{"position", "rad"}};
+  j["sweep"] = {{"sampling.delta", {{"values", {1e-4, 1e-3}}, {"label", "sampling interval"}, {"unit", "s"}}}};
+  const Scenario s = parse_scenario(j, "inline");
+  ASSERT_EQ(s.grid.size(), 2u);
+  EXPECT_EQ(s.grid[1].scenario["sampling"]["delta"], 1e-3);
+  EXPECT_EQ(s.source["sweep"]["sampling.delta"]["unit"], "s");  // kept for the figures and tables
+}
+
+TEST(Scenario, AxisMetadataAndUnitsAreChecked) {
+  const auto rejects = [](nlohmann::json j, const std::string& path) {
+    try {
+      parse_scenario(j, "inline");
+      ADD_FAILURE() << "accepted: " << j.dump();
+    } catch (const JsonInputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  };
+  nlohmann::json both = minimal_scenario();
+  both["sweep"] = {{"sampling.delta", {{"values", {1e-4}}, {"from", 1e-4}}}};
+  rejects(both, "$.sweep[\"sampling.delta\"].values");
+  nlohmann::json label = minimal_scenario();
+  label["sweep"] = {{"sampling.delta", {{"values", {1e-4}}, {"label", 3}}}};
+  rejects(label, "$.sweep[\"sampling.delta\"].label");
+  nlohmann::json empty = minimal_scenario();
+  empty["sweep"] = {{"sampling.delta", {{"values", nlohmann::json::array()}}}};
+  rejects(empty, "$.sweep[\"sampling.delta\"].values");
+  nlohmann::json units = minimal_scenario();
+  units["units"] = {{"velocity", "rad/s"}};
+  rejects(units, "$.units");
+}
+
 TEST(Scenario, SweepPathsBecomeJsonPointers) {
   EXPECT_EQ(sweep_path_pointer("sampling.delta", "w").to_string(), "/sampling/delta");
   EXPECT_EQ(sweep_path_pointer("estimators[1].params.alpha", "w").to_string(), "/estimators/1/params/alpha");
