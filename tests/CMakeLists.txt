@@ -70,6 +70,16 @@ stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
+stobench_add_test(table_formats_test bench/study/table_formats_test.cc)
+# The LaTeX of `report --format latex` is compiled where pdflatex is installed (Debian
+# texlive-latex-base and texlive-latex-recommended, for booktabs); scripts/install_deps.sh does not
+# install them (about 50 MB and over a minute), so elsewhere it is checked structurally only.
+find_program(STOBENCH_PDFLATEX pdflatex)
+if(STOBENCH_PDFLATEX)
+  target_compile_definitions(table_formats_test PRIVATE STOBENCH_PDFLATEX="${STOBENCH_PDFLATEX}")
+else()
+  message(STATUS "pdflatex not found: the LaTeX tables are checked structurally, not compiled")
+endif()
 
 # The rooms' include direction (docs/architecture.md), checked on every include of the tree.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -16,6 +16,7 @@
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
+#include "bench/study/table_report.h"
 #include "bench/tuning/gain_tuner.h"
 
 namespace stobench {
@@ -115,9 +116,13 @@ void add_run_commands(CLI::App& app) {
   });
 
   auto report_table = std::make_shared<std::string>();
-  CLI::App* report = app.add_subcommand("report", "render a results table as Markdown on standard output");
+  auto report_format = std::make_shared<std::string>(table_formats().front());
+  CLI::App* report = app.add_subcommand("report", "render a results table on standard output");
   report->add_option("table", *report_table, "a table.json")->required()->check(CLI::ExistingFile);
-  report->callback([report_table] { std::cout << table_markdown(load_table(*report_table)); });
+  report->add_option("--format", *report_format, "markdown (default), csv (spreadsheets) or latex (booktabs)")
+      ->check(CLI::IsMember(table_formats()));
+  report->callback(
+      [report_table, report_format] { std::cout << render_table(load_table(*report_table), *report_format); });
 
   CLI::App* list = app.add_subcommand("list", "list the plants, controllers and estimators a scenario can name");
   list->callback([] {

@@ -9,6 +9,7 @@
 #include "bench/io/json_reader.h"
 #include "bench/io/provenance.h"
 #include "bench/metrics/statistics.h"
+#include "bench/study/table_columns.h"
 
 namespace stobench {
 namespace {
@@ -194,26 +195,12 @@ nlohmann::json load_table(const std::string& path) {
   return parse_table(text.str(), path);
 }
 
-namespace {
-
-std::string cell(const nlohmann::json& summary, const char* field, const char* format) {
-  const nlohmann::json& v = summary.at(field);
-  if (v.is_null()) return "–";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v.get<double>());
-  return buffer;
-}
-
-}  // namespace
-
 std::string table_markdown(const nlohmann::json& table) {
-  std::ostringstream out;
-  // The column of rejected samples appears only in studies whose sensor had faults.
+  const std::vector<TableColumn> columns = table_columns(table);
+  const std::string unit_of_position = position_unit(table);
   bool any_rejected = false;
-  for (const nlohmann::json& row : table.at("rows")) {
-    const nlohmann::json& mean = row.at("rejected_measurements").at("mean");
-    any_rejected = any_rejected || (!mean.is_null() && mean.get<double>() > 0.0);
-  }
+  for (const TableColumn& c : columns) any_rejected = any_rejected || c.quantity == Quantity::kCount;
+  std::ostringstream out;
   out << "# " << table.at("study").get<std::string>() << "\n\n";
   out << "Medians over " << table.at("seeds").at("count") << " seed(s), of the runs that did not diverge; "
       << "e2 = velocity error, e1 = position error; t_conv = velocity convergence time; chattering = TV(x̂2)/TV(x2) "
@@ -225,37 +212,29 @@ std::string table_markdown(const nlohmann::json& table) {
     if (g != current_grid) {
       current_grid = g;
       out << "\n";
-      if (!row.at("parameters").empty()) {
+      const std::vector<GridValue> point = grid_values(table, row);
+      if (!point.empty()) {
         out << "**grid point " << g << ":**";
-        for (const auto& [path, value] : row.at("parameters").items()) out << " " << path << " = " << value.dump();
+        for (std::size_t i = 0; i < point.size(); ++i) {
+          out << (i ? ", " : " ") << point[i].name << " = " << nlohmann::json(point[i].value).dump();
+          if (!point[i].unit.empty()) out << " " << point[i].unit;
+        }
         out << "\n\n";
       }
-      out << "| estimator | converged | t_conv [s] | peak e2 | RMS e2 | max e2 | peak e1 | RMS e1 | max e1 | "
-             "chattering |"
-          << (any_rejected ? " rejected |" : "") << "\n";
-      out << "|---|---|---|---|---|---|---|---|---|---|" << (any_rejected ? "---|" : "") << "\n";
+      out << "| estimator | converged |";
+      for (const TableColumn& c : columns) {
+        const std::string unit = column_unit(c, unit_of_position);
+        out << " " << c.heading;
+        if (!unit.empty()) out << " [" << unit << "]";
+        out << " |";
+      }
+      out << "\n|---|---|";
+      for (std::size_t i = 0; i < columns.size(); ++i) out << "---|";
+      out << "\n";
     }
-    const nlohmann::json& v = row.at("velocity");
-    const nlohmann::json& p = row.at("position");
-    const long runs = row.at("runs").get<long>();
-    const long diverged = row.at("diverged_runs").get<long>();
-    char converged[64];
-    if (diverged == runs) {
-      std::snprintf(converged, sizeof converged, "diverged");
-    } else if (diverged > 0) {
-      std::snprintf(converged, sizeof converged, "%.0f %% (%ld of %ld diverged)",
-                    100.0 * row.at("converged_fraction").get<double>(), diverged, runs);
-    } else {
-      std::snprintf(converged, sizeof converged, "%.0f %%", 100.0 * row.at("converged_fraction").get<double>());
-    }
-    out << "| " << row.at("estimator").get<std::string>() << " | " << converged << " | "
-        << cell(v.at("convergence_time"), "median", "%.4g") << " | " << cell(v.at("peak"), "median", "%.3g") << " | "
-        << cell(v.at("rms_after_convergence"), "median", "%.3g") << " | "
-        << cell(v.at("max_after_convergence"), "median", "%.3g") << " | " << cell(p.at("peak"), "median", "%.3g")
-        << " | " << cell(p.at("rms_after_convergence"), "median", "%.3g") << " | "
-        << cell(p.at("max_after_convergence"), "median", "%.3g") << " | "
-        << cell(row.at("chattering"), "median", "%.3g") << " |";
-    if (any_rejected) out << " " << cell(row.at("rejected_measurements"), "median", "%.0f") << " |";
+    out << "| " << row.at("estimator").get<std::string>() << " | " << converged_text(row) << " |";
+    for (const TableColumn& c : columns)
+      out << " " << format_statistic(column_summary(row, c), "median", c.format) << " |";
     out << "\n";
   }
   return out.str();
