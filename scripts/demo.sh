@@ -68,4 +68,6 @@ for scenario in bench/scenarios/*.json; do
   case "$(basename "$scenario")" in tuned_gains.json | monte_carlo_throughput.json) continue ;; esac
   publish_study "$scenario"
 done
+echo "== accuracy against cost per step (the step costs of scripts/bench.sh)"
+"$python" bench/plots/plot_pareto.py results/studies/paper_example/table.json results/bench/step_cost.json
 echo "== done: results/ is up to date"

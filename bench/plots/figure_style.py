@@ -10,11 +10,13 @@ with 8 pt text, so it is included at 100 % and its text stays 8 pt (7 pt ticks a
 Colours: Paul Tol's "muted" scheme (colour-blind safe, https://personal.sron.nl/~pault/) plus black,
 one per estimator kind, with a marker per kind as a second cue. An estimator's kind is its registry
 name, and for the super-twisting observer its discretization; labels of one kind in one figure
-(rule gains, paper gains, tuned gains) share the colour and differ in line style.
+(rule gains, paper gains, tuned gains) share the colour and marker and differ in line style, the
+first filled, the others open.
 """
 import math
 
 import matplotlib
+import matplotlib.ticker
 import numpy as np
 
 matplotlib.use("Agg")
@@ -83,7 +85,8 @@ def estimator_styles(table):
         variant = seen.get(kind, 0)
         seen[kind] = variant + 1
         styles[spec.get("label", spec["name"])] = {
-            "color": colour, "marker": marker, "linestyle": VARIANT_LINES[variant % len(VARIANT_LINES)]}
+            "color": colour, "marker": marker, "linestyle": VARIANT_LINES[variant % len(VARIANT_LINES)],
+            "markerfacecolor": colour if variant == 0 else "white"}
     return styles
 
 
@@ -93,7 +96,7 @@ def kind_style(kind):
 
 
 def sweep_axes(table):
-    """[(path, axis label with unit)] of the table's sweep, in grid order (the scenario's order).
+    """[(path, name, unit or None)] of the table's sweep, in grid order (the scenario's order).
 
     The name and unit come from the scenario's sweep entry ({"label": ..., "unit": ...}, see
     docs/scenario.md); a sweep entry without a label is named by its path.
@@ -101,9 +104,7 @@ def sweep_axes(table):
     axes = []
     for path, spec in table["scenario"].get("sweep", {}).items():
         meta = spec if isinstance(spec, dict) else {}
-        name = meta.get("label", path)
-        unit = meta.get("unit")
-        axes.append((path, f"{name} [{unit}]" if unit else name))
+        axes.append((path, meta.get("label", path), meta.get("unit")))
     return axes
 
 
@@ -120,6 +121,13 @@ def spans_decades(values):
     """True if positive values span more than a factor of 10: worth a log axis."""
     positive = [v for v in values if v > 0]
     return len(positive) == len(values) and len(values) > 1 and max(positive) / min(positive) > 10
+
+
+def plain_log_axis(axis):
+    """A log axis of a range under a few decades, ticked at 1, 2 and 5 per decade in plain numbers."""
+    axis.set_major_locator(matplotlib.ticker.LogLocator(subs=(1, 2, 5)))
+    axis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
 
 
 def finite(values):

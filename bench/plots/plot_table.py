@@ -36,13 +36,13 @@ class NotDrawn(Exception):
 
 
 def sweep_layout(table):
-    """(x axis, facet axis or None) as (path, label) pairs; NotDrawn if the sweep has no such layout."""
+    """(x axis, facet axis or None) as (path, name, unit); NotDrawn if the sweep has no such layout."""
     axes = style.sweep_axes(table)
     if not axes:
         return None, None
     if len(axes) > 2:
         raise NotDrawn(f"the sweep has {len(axes)} parameters; a figure shows one, or two as panels")
-    counts = [len({r["parameters"][path] for r in table["rows"]}) for path, _ in axes]
+    counts = [len({r["parameters"][axis[0]] for r in table["rows"]}) for axis in axes]
     if len(axes) == 2 and counts[1] > counts[0]:
         axes.reverse()  # the axis with more values runs along x, the other one names the panels
     return axes[0], (axes[1] if len(axes) == 2 else None)
@@ -55,7 +55,7 @@ def facet_values(table, facet):
 def draw_sweep(table, panels, title, stem):
     """One row of panels per (y label, row -> (median, q05, q95), log y) of PANELS, one column per
     value of the facet axis; x is the swept parameter. Returns the PNG path."""
-    (x_path, x_label), facet = sweep_layout(table)
+    (x_path, x_name, x_unit), facet = sweep_layout(table)
     columns = facet_values(table, facet)
     styles = style.estimator_styles(table)
     fig, axes, legend_ax = style.figure_with_legend(style.PAGE if facet or len(panels) > 1 else style.COLUMN,
@@ -80,11 +80,11 @@ def draw_sweep(table, panels, title, stem):
             if log_y:
                 ax.set_yscale("log")
             if facet:
-                ax.set_title(f"{facet[1]} = {facet_value:g}")
+                ax.set_title(f"{facet[1]} = {facet_value:g}" + (f" {facet[2]}" if facet[2] else ""))
             if c == 0:
                 ax.set_ylabel(y_label)
             if p == len(panels) - 1 or not facet:
-                ax.set_xlabel(x_label)
+                ax.set_xlabel(style.with_unit(x_name, x_unit))
     style.legend_below(legend_ax, grid[0][0])
     fig.suptitle(title)
     return style.save(fig, stem)
@@ -122,13 +122,15 @@ def plot_convergence(table, out):
     rows = table["rows"]
     times = [t for r in rows for t in style.finite(convergence_times(r))]
     band = table["scenario"].get("metrics", {}).get("velocity_band")
+    unit = style.position_unit(table)
+    band = f"{band:g} {unit}/s" if unit else f"{band:g}"
     if times and max(times) == 0 and all(r["converged_fraction"] == 1 for r in rows):
         raise NotDrawn("every estimator converged at t = 0 in every run (its velocity error started inside "
-                       f"the band of {band:g}): convergence times do not separate the estimators here")
+                       f"the band of {band}): convergence times do not separate the estimators here")
     if not times:
         raise NotDrawn("no estimator converged in any run")
     stem = out / f"{table['study']}_convergence"
-    caption = (f"Median velocity convergence time (the last entry into the band of {band:g} for good) over "
+    caption = (f"Median velocity convergence time (the last entry into the band of {band} for good) over "
                f"{table['seeds']['count']} seed(s), 5-95 % band, and the percentage of runs that converged.")
     log_t = style.spans_decades(times)
     if style.sweep_axes(table):

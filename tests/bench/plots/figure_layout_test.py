@@ -10,13 +10,15 @@ For each figure, after the renderer has laid it out:
   - no label reaches past the figure's edge by more than OVERLAP_PX;
   - every label is horizontal or vertical (a slanted label's box is not its outline, so it could not
     be checked, and slanted labels are what a figure falls back on when names do not fit);
-  - in a panel that compares (two or more labelled series), the series are not all one constant.
+  - in a panel that compares (two or more labelled series), the series are not all one constant;
+  - no axis or panel is named by a JSON path (measurement.noise.std) instead of a name and unit.
 And: a study whose estimators all converged at t = 0 gets no convergence figure, with the reason in
 its figures.md; a sweep over two parameters gets faceted figures. The checker itself is run on a
 figure made to fail, so a checker that sees nothing cannot pass.
 """
 import copy
 import json
+import re
 import shutil
 import sys
 import tempfile
@@ -25,6 +27,8 @@ from pathlib import Path
 
 import matplotlib.text
 
+# A dotted path such as measurement.noise.std, where a name and unit belong.
+JSON_PATH = re.compile(r"\b[a-z_]+(\.[a-z_]+(\[\d+\])?)+\b")
 # Half a pixel at the 100 dpi the layout is checked at: box edges that touch are not an overlap.
 OVERLAP_PX = 0.5
 
@@ -33,6 +37,7 @@ sys.path.insert(0, str(ROOT / "bench" / "plots"))
 import figure_style  # noqa: E402
 import plot_figures  # noqa: E402
 import plot_identification  # noqa: E402
+import plot_pareto  # noqa: E402
 import plot_table  # noqa: E402
 import plot_tuned_gains  # noqa: E402
 
@@ -75,6 +80,9 @@ def layout_problems(fig):
             if dx > OVERLAP_PX and dy > OVERLAP_PX:
                 problems.append(f"labels {t.get_text()!r} and {u.get_text()!r} overlap ({dx:.1f} x {dy:.1f} px)")
     for ax in fig.axes:
+        for name in (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()):
+            if JSON_PATH.search(name):
+                problems.append(f"axis named by a JSON path: {name!r} (give the sweep axis a label and unit)")
         series = [line for line in ax.get_lines() if not line.get_label().startswith("_")]
         if len(series) < 2:
             continue
@@ -175,6 +183,8 @@ def main():
             plot_table.render(table, out)
             if table["scenario"].get("sweep"):
                 expect((out / f"{table['study']}_errors.png").exists(), f"{name}: a sweep and no error figure")
+        plot_pareto.plot(tables["paper_example"], json.loads((results / "bench" / "step_cost.json").read_text()),
+                         work / "studies" / "paper_example")
         two = "synthetic_two_parameters"
         expect((work / "studies" / two / f"{two}_convergence.png").exists(), f"{two}: no faceted convergence figure")
         once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
