@@ -11,7 +11,6 @@ An estimator without a step-cost benchmark, or that did not converge, is left ou
 the figure's caption on standard output.
 """
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -61,7 +60,7 @@ def points(table, costs):
 def pareto_front(found):
     """The points no other one beats on both cost and error, by increasing cost."""
     front = []
-    for label, cost, (error, _, _) in sorted(found, key=lambda p: (p[1], p[2][0])):
+    for _, cost, (error, _, _) in sorted(found, key=lambda p: (p[1], p[2][0])):
         if not front or error < front[-1][1]:
             front.append((cost, error))
     return front
