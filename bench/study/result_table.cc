@@ -172,6 +172,11 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
     row.integer("grid_index", 0, 1L << 30);
     const nlohmann::json& parameters = row.required("parameters");
     if (!parameters.is_object()) throw JsonInputError(row.child_path("parameters"), "expected an object");
+    for (const auto& [path, value] : parameters.items()) {
+      if (!value.is_number())
+        throw JsonInputError(row.child_path("parameters") + "[\"" + path + "\"]",
+                             "expected the number of the swept parameter, got " + json_snippet(value));
+    }
     row.string("estimator");
     row.integer("runs", 1, 1L << 40);
     const double fraction = row.number("converged_fraction");

@@ -171,6 +171,30 @@ TEST(TableReport, RendersTheNamedFormatAndRejectsOthers) {
   EXPECT_NE(table_markdown(table).find("**grid point 1:** static friction F_s = 1.5 N"), std::string::npos);
 }
 
+TEST(TableReport, BadUnitsOrParametersAreErrorsNamingTheirPath) {
+  nlohmann::json table = labelled_table();
+  table["scenario"]["units"]["position"] = 3;
+  for (const std::string& format : table_formats()) {
+    try {
+      render_table(table, format);
+      ADD_FAILURE() << format << " rendered a table whose position unit is a number";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("$.scenario.units.position: expected a string"), std::string::npos)
+          << e.what();
+    }
+  }
+  // A swept value that is not a number is refused by the reader, before a renderer reads it as one.
+  table = labelled_table();
+  table["rows"][2]["parameters"]["plant.friction.static_friction"] = "1.0";
+  try {
+    parse_table(table.dump(), "t.json");
+    ADD_FAILURE() << "a row with a string parameter was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("$.rows[2].parameters[\"plant.friction.static_friction\"]"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TableReport, TheCommandLineTakesAFormat) {
   const std::string table = (kSource / "results/studies/paper_example/table.json").string();
   const auto csv =
