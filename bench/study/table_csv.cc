@@ -21,13 +21,8 @@ std::string with_unit(const std::string& name, const std::string& unit) {
   return name + " [" + unit + "]";
 }
 
-/// Every digit of a double, so a spreadsheet reads back the table's number.
-std::string csv_number(const nlohmann::json& v) {
-  if (v.is_null()) return "";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v.get<double>());
-  return buffer;
-}
+/// The shortest text that reads back as the table's double, bit for bit; empty if null.
+std::string csv_number(const nlohmann::json& v) { return v.is_null() ? "" : v.dump(); }
 
 }  // namespace
 
@@ -49,7 +44,7 @@ std::string table_csv(const nlohmann::json& table) {
   out << "\r\n";
   for (const nlohmann::json& row : rows) {
     out << row.at("grid_index").get<int>();
-    for (const GridValue& g : grid_values(table, row)) out << "," << csv_number(g.value);
+    for (const GridValue& g : grid_values(table, row)) out << "," << csv_number(nlohmann::json(g.value));
     out << "," << csv_field(row.at("estimator").get<std::string>()) << "," << row.at("runs").get<long>() << ","
         << row.at("diverged_runs").get<long>() << "," << csv_number(row.at("converged_fraction"));
     for (const TableColumn& c : columns) {
