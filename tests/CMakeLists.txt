@@ -74,15 +74,33 @@ stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
+stobench_add_test(table_formats_test bench/study/table_formats_test.cc)
+# The LaTeX of `report --format latex` is compiled where pdflatex is installed (Debian
+# texlive-latex-base and texlive-latex-recommended, for booktabs); scripts/install_deps.sh does not
+# install them (about 50 MB and over a minute), so elsewhere it is checked structurally only.
+find_program(STOBENCH_PDFLATEX pdflatex)
+if(STOBENCH_PDFLATEX)
+  target_compile_definitions(table_formats_test PRIVATE STOBENCH_PDFLATEX="${STOBENCH_PDFLATEX}")
+else()
+  message(STATUS "pdflatex not found: the LaTeX tables are checked structurally, not compiled")
+endif()
 
 # The rooms' include direction (docs/architecture.md), checked on every include of the tree.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME IncludeDirection.EveryIncludeFollowsTheRoomTable
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_direction_test.py ${PROJECT_SOURCE_DIR})
 
-# The EMPS benchmark's files as logs (bench/datasets/emps.py), run by Debian's python3 (SciPy);
-# reported as skipped when the benchmark's files are not on this machine.
-set(STOBENCH_PYTHON /usr/bin/python3 CACHE FILEPATH "The python3 with Debian's python3-matplotlib and python3-scipy")
+# The Python tests run Debian's python3 (python3-matplotlib, python3-scipy; scripts/install_deps.sh),
+# as scripts/demo.sh does: a python3 earlier on PATH (pyenv, venv) may lack them.
+set(STOBENCH_PYTHON /usr/bin/python3 CACHE FILEPATH "the python3 with Debian's matplotlib and SciPy")
+
+# Every figure of bench/plots, rendered from results/ and checked from matplotlib's layout.
+add_test(NAME Figures.EveryFigureIsLegible
+         COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/plots/figure_layout_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(Figures.EveryFigureIsLegible PROPERTIES TIMEOUT 300)
+
+# The EMPS benchmark's files as logs (bench/datasets/emps.py) and its reference fit; reported as
+# skipped when the benchmark's files are not on this machine.
 add_test(NAME EmpsDataset.ChecksumsConversionAndTheLogReader
          COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/datasets/emps_test.py $<TARGET_FILE:stobench>)
 set_tests_properties(EmpsDataset.ChecksumsConversionAndTheLogReader PROPERTIES SKIP_RETURN_CODE 77)
