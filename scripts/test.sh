@@ -9,7 +9,7 @@
 #              table checked against a single-machine run (tests/cluster/slurm_study_test.sh);
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
 #              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
-#              test (SANITIZE_EXCLUDE below), then each libFuzzer target of tests/fuzz for
+#              test and the Python figure test (SANITIZE_EXCLUDE below), then each libFuzzer target of tests/fuzz for
 #              STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed corpus, with libFuzzer's seed
 #              STOBENCH_FUZZ_SEED (default 1).
 # Usage: scripts/test.sh [--quick]      (--quick: install, format and release only)
@@ -87,8 +87,9 @@ if [ "$quick" -eq 0 ]; then
 fi
 
 # Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in the release
-# stage, and the faster identification tests run its code under the sanitizers.
-SANITIZE_EXCLUDE='NoisyLogs'
+# stage, and the faster identification tests run its code under the sanitizers. The figure test is
+# Python only: the sanitizers have nothing to check in it.
+SANITIZE_EXCLUDE='NoisyLogs|Figures'
 
 if [ "$quick" -eq 0 ]; then
   begin_stage sanitize "one clang build with ASan + UBSan for the suite and the fuzzers"
