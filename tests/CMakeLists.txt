@@ -70,6 +70,8 @@ stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
+stobench_add_test(json_document_test bench/io/json_document_test.cc)
+stobench_add_test(hostile_use_test bench/study/hostile_use_test.cc)
 
 # The rooms' include direction (docs/architecture.md), checked on every include of the tree.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "bench/cli/commands.h"
-#include "bench/io/json_reader.h"
+#include "bench/io/json_document.h"
 #include "bench/io/provenance.h"
 #include "bench/timing/bench_report.h"
 

@@ -12,6 +12,7 @@
 #include "bench/cli/commands.h"
 #include "bench/identification/identification_logs.h"
 #include "bench/identification/identification_source.h"
+#include "bench/io/json_document.h"
 #include "bench/io/provenance.h"
 #include "bench/study/scenario.h"
 #include "identification/friction_identification.h"
@@ -93,7 +94,7 @@ struct SimulateLogCommand {
 nlohmann::json simulate_log_scenario(const SimulateLogCommand& c) {
   nlohmann::json doc;
   if (std::filesystem::exists(c.scenario)) {
-    doc = read_json_document(c.scenario);
+    doc = read_json_file(c.scenario);
   } else if (std::optional<nlohmann::json> built_in = built_in_log_scenario(c.scenario)) {
     doc = *built_in;
   } else {

@@ -9,6 +9,7 @@
 
 #include "bench/cli/commands.h"
 #include "bench/identification/identification_source.h"
+#include "bench/io/json_document.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
 #include "bench/registry/estimator_set.h"
@@ -36,11 +37,11 @@ struct RunOptions {
 };
 
 void run(const RunOptions& o) {
-  nlohmann::json document = read_json_document(o.scenario);
-  for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_document(file), file);
+  nlohmann::json document = read_json_file(o.scenario);
+  for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_file(file), file);
   for (const std::string& text : o.identifications) {
     const IdentificationUse use = parse_identification_use(text);
-    document = apply_identification(document, o.scenario, read_json_document(use.file), use);
+    document = apply_identification(document, o.scenario, read_json_file(use.file), use);
   }
   const Scenario scenario = parse_scenario(document, o.scenario);
   StudyOptions options;

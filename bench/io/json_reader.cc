@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
 
 namespace stobench {
@@ -177,16 +176,6 @@ void JsonObjectReader::finish() const {
     std::string message = "unknown key \"" + key + "\"";
     if (auto near = closest_match(key, known)) message += " (did you mean \"" + *near + "\"?)";
     throw JsonInputError(child_path(key), message);
-  }
-}
-
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
 }
 

@@ -69,10 +69,6 @@ class JsonObjectReader {
   std::set<std::string> read_;
 };
 
-/// The JSON document in the file at path: std::runtime_error if it cannot be read,
-/// std::invalid_argument naming the path if it is not JSON.
-nlohmann::json read_json_file(const std::string& path);
-
 /// Checks one value: a finite number (the message names path and the value found).
 double read_number(const nlohmann::json& value, const std::string& path);
 

@@ -238,17 +238,24 @@ double number_or_nan(const nlohmann::json& v, const std::string& path) {
   return v.is_null() ? std::numeric_limits<double>::quiet_NaN() : read_number(v, path);
 }
 
+/// A time or an error magnitude: a number >= 0, or null (NaN) where the metric has no value.
+double magnitude_or_nan(JsonObjectReader& r, const std::string& key) {
+  const double x = number_or_nan(r.required(key), r.child_path(key));
+  if (x < 0) throw JsonInputError(r.child_path(key), "expected a number >= 0 or null, got " + std::to_string(x));
+  return x;
+}
+
 ErrorMetrics metrics_from_json(const nlohmann::json& j, const std::string& path) {
   JsonObjectReader r(j, path);
   ErrorMetrics m;
   m.band = r.positive_number("band");
   m.min_dwell = r.non_negative_number("min_dwell", 0.0);
-  const nlohmann::json& t = r.required("convergence_time");
-  if (!t.is_null()) m.convergence_time = read_number(t, r.child_path("convergence_time"));
+  const double t = magnitude_or_nan(r, "convergence_time");
+  if (!std::isnan(t)) m.convergence_time = t;
   r.boolean("converged", false);
-  m.peak = number_or_nan(r.required("peak"), r.child_path("peak"));
-  m.max_after_convergence = number_or_nan(r.required("max_after_convergence"), r.child_path("max_after_convergence"));
-  m.rms_after_convergence = number_or_nan(r.required("rms_after_convergence"), r.child_path("rms_after_convergence"));
+  m.peak = magnitude_or_nan(r, "peak");
+  m.max_after_convergence = magnitude_or_nan(r, "max_after_convergence");
+  m.rms_after_convergence = magnitude_or_nan(r, "rms_after_convergence");
   r.finish();
   return m;
 }
@@ -273,8 +280,11 @@ nlohmann::json to_json(const CellResult& cell) {
       o["max_velocity_error_in_window"] = number_or_null(*e.max_velocity_error_in_window);
     estimators.push_back(std::move(o));
   }
-  return {
-      {"grid_index", cell.grid_index}, {"replicate", cell.replicate}, {"seed", cell.seed}, {"estimators", estimators}};
+  return {{"grid_index", cell.grid_index},
+          {"replicate", cell.replicate},
+          {"seed", cell.seed},
+          {"fingerprint", cell.fingerprint},
+          {"estimators", estimators}};
 }
 
 CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
@@ -285,6 +295,7 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
   const nlohmann::json& seed = r.required("seed");
   if (!seed.is_number_unsigned()) throw JsonInputError(r.child_path("seed"), "expected an unsigned 64-bit integer");
   cell.seed = seed.get<std::uint64_t>();
+  cell.fingerprint = r.string("fingerprint");
   const nlohmann::json& list = r.required("estimators");
   if (!list.is_array()) throw JsonInputError(r.child_path("estimators"), "expected an array");
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -293,7 +304,7 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     o.label = e.string("label");
     o.position = metrics_from_json(e.required("position"), e.child_path("position"));
     o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
-    o.chattering = number_or_nan(e.required("chattering"), e.child_path("chattering"));
+    o.chattering = magnitude_or_nan(e, "chattering");
     for (auto [key, field] : {std::pair{"max_position_error_in_window", &o.max_position_error_in_window},
                               std::pair{"max_velocity_error_in_window", &o.max_velocity_error_in_window}}) {
       if (const nlohmann::json* v = e.optional(key)) *field = number_or_nan(*v, e.child_path(key));

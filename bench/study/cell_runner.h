@@ -42,6 +42,7 @@ struct CellResult {
   int grid_index = 0;
   int replicate = 0;
   std::uint64_t seed = 0;
+  std::string fingerprint;  ///< of the scenario the cell ran (Scenario::fingerprint), set by the study runner
   std::vector<EstimatorOutcome> estimators;
 };
 

@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <sstream>
 
+#include "bench/io/json_document.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/provenance.h"
 #include "bench/metrics/statistics.h"
@@ -120,6 +120,7 @@ nlohmann::json build_table(const Scenario& s, const std::vector<CellResult>& cel
           {"study", s.name},
           {"provenance", provenance},
           {"scenario", s.source},
+          {"scenario_fingerprint", s.fingerprint},
           {"seeds",
            {{"base", s.base_seed},
             {"count", s.seed_count},
@@ -149,11 +150,7 @@ void check_error_summaries(const nlohmann::json& j, const std::string& path) {
   r.finish();
 }
 
-}  // namespace
-
-nlohmann::json parse_table(const std::string& text, const std::string& source_name) {
-  nlohmann::json table = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (table.is_discarded()) throw std::invalid_argument(source_name + ": not valid JSON");
+nlohmann::json check_table(nlohmann::json table, const std::string& source_name) {
   JsonObjectReader r(table, source_name + ": $");
   const std::string schema = r.string("schema");
   if (schema != kTableSchema) {
@@ -186,13 +183,13 @@ nlohmann::json parse_table(const std::string& text, const std::string& source_na
   return table;
 }
 
-nlohmann::json load_table(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the results table (does it exist?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_table(text.str(), path);
+}  // namespace
+
+nlohmann::json parse_table(const std::string& text, const std::string& source_name) {
+  return check_table(parse_json_text(text, source_name), source_name);
 }
+
+nlohmann::json load_table(const std::string& path) { return check_table(read_json_file(path), path); }
 
 namespace {
 

@@ -1,17 +1,22 @@
 #include "bench/study/scenario.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <sstream>
 
+#include "bench/io/json_document.h"
 #include "bench/io/json_reader.h"
 #include "bench/study/case_spec.h"
+#include "bench/study/study_limits.h"
 
 namespace stobench {
 namespace {
 
 constexpr int kMaxGridPoints = 100000;
 constexpr int kMaxSeeds = 1000000;
+constexpr std::size_t kMaxSweepIndexDigits = 6;
 
 struct SweepAxis {
   std::string path;
@@ -59,7 +64,23 @@ void numeric_paths(const nlohmann::json& j, const std::string& prefix, std::vect
   }
 }
 
+/// A name that is one path component of the output tree, never "." or "..".
+bool is_single_path_component(const std::string& name) {
+  const bool allowed = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  return allowed && name != "." && name != "..";
+}
+
 }  // namespace
+
+std::string scenario_fingerprint(const nlohmann::json& source) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64: offset basis and prime
+  for (const char c : source.dump()) hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
 
 nlohmann::json::json_pointer sweep_path_pointer(const std::string& path, const std::string& where) {
   const auto bad = [&] {
@@ -79,6 +100,12 @@ nlohmann::json::json_pointer sweep_path_pointer(const std::string& path, const s
       if (segment[i] != '[' || close == std::string::npos || close == i + 1) throw bad();
       const std::string index = segment.substr(i + 1, close - i - 1);
       if (index.find_first_not_of("0123456789") != std::string::npos) throw bad();
+      // Longer indices would overflow the JSON pointer's index; no scenario's array is that long.
+      if (index.size() > kMaxSweepIndexDigits) {
+        throw JsonInputError(where, "the index [" + index + "] in sweep path \"" + path +
+                                        "\" is out of range (at most " + std::to_string(kMaxSweepIndexDigits) +
+                                        " digits)");
+      }
       pointer += "/" + index;
       i = close + 1;
     }
@@ -105,10 +132,20 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   }
   Scenario s;
   s.source = document;
+  s.source.erase("fingerprint");
+  s.fingerprint = scenario_fingerprint(s.source);
+  if (const nlohmann::json* recorded = top.optional("fingerprint"); recorded && *recorded != s.fingerprint) {
+    throw JsonInputError(top.child_path("fingerprint"),
+                         json_snippet(*recorded) + " is not this scenario's fingerprint \"" + s.fingerprint +
+                             "\": the file was edited after stobench wrote it; remove the key to run it as a new "
+                             "scenario");
+  }
   s.name = top.string("name");
-  if (s.name.empty() || s.name.find_first_of("/\\ \t\n") != std::string::npos) {
+  if (!is_single_path_component(s.name)) {
     throw JsonInputError(top.child_path("name"),
-                         "expected a non-empty name without spaces or slashes (it names the output files)");
+                         "expected a name of letters, digits, '_', '-' and '.', other than \".\" and \"..\" (it "
+                         "names the study's directory under --out), got " +
+                             json_snippet(top.required("name")));
   }
   if (const nlohmann::json* seeds = top.optional("seeds")) {
     JsonObjectReader r(*seeds, top.child_path("seeds"));
@@ -123,7 +160,7 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   }
 
   std::vector<SweepAxis> axes;
-  nlohmann::json base = document;
+  nlohmann::json base = s.source;
   base.erase("sweep");
   if (const nlohmann::json* sweep = top.optional("sweep")) {
     const std::string sweep_path = top.child_path("sweep");
@@ -150,6 +187,7 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     total *= a.values.size();
     if (total > kMaxGridPoints) throw JsonInputError(top.child_path("sweep"), "the grid has more than 100000 points");
   }
+  check_cell_count(static_cast<long>(total), s.seed_count, root);
   for (std::size_t g = 0; g < total; ++g) {
     GridPoint point{{}, base};
     std::size_t rest = g;
@@ -163,7 +201,9 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     point.overrides.assign(reversed.rbegin(), reversed.rend());
     std::string where = root;
     if (!axes.empty()) where = source_name + " (grid point " + std::to_string(g) + "): $";
-    check_case(parse_case(point.scenario, where));
+    const CaseSpec c = parse_case(point.scenario, where);
+    check_case(c);
+    check_cell_cost(c, where);
     s.grid.push_back(std::move(point));
   }
   // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
@@ -172,16 +212,6 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   return s;
 }
 
-nlohmann::json read_json_document(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the file (does it exist?)");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
-  }
-}
-
-Scenario load_scenario(const std::string& path) { return parse_scenario(read_json_document(path), path); }
+Scenario load_scenario(const std::string& path) { return parse_scenario(read_json_file(path), path); }
 
 }  // namespace stobench

@@ -36,12 +36,18 @@ struct GridPoint {
 
 struct Scenario {
   std::string name;
-  nlohmann::json source;        ///< the file as given
+  nlohmann::json source;        ///< the file as given (without a "fingerprint" key)
+  std::string fingerprint;      ///< scenario_fingerprint(source): in scenario.json, every cell and the table
   std::vector<GridPoint> grid;  ///< at least one point (no sweep: the scenario itself)
   std::uint64_t base_seed = 1;
   int seed_count = 1;
   std::vector<std::string> estimator_labels;
 };
+
+/// The hash of a scenario in its canonical form (nlohmann's dump: sorted keys, shortest
+/// round-trip numbers), 16 hex digits of FNV-1a 64: what ties a study's cells to the scenario
+/// they ran. A document may carry it as "fingerprint" (scenario.json does); it must then match.
+std::string scenario_fingerprint(const nlohmann::json& source);
 
 /// Parses and validates; every error is a JsonInputError whose message starts with the JSON path
 /// (prefixed by source_name). Each grid point is checked by check_case (see case_runner.h).
@@ -49,10 +55,6 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
 
 /// Reads a file (errors name the file, and the line and column of JSON syntax errors).
 Scenario load_scenario(const std::string& path);
-
-/// The JSON document of a file, unparsed (errors as load_scenario's), for edits before
-/// parse_scenario (e.g. tuned gains put in place).
-nlohmann::json read_json_document(const std::string& path);
 
 /// The seed of Monte Carlo replicate r: the same for every grid point and estimator (common random
 /// numbers make the comparisons across a sweep sharper). SplitMix64 of base + r.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <ctime>
 #include <exception>
 #include <filesystem>
@@ -10,11 +9,15 @@
 #include <mutex>
 #include <thread>
 
+#include "bench/io/directory_lock.h"
+#include "bench/io/json_document.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/result_table.h"
+#include "bench/study/study_limits.h"
 
 namespace stobench {
 namespace fs = std::filesystem;
@@ -29,23 +32,44 @@ std::string utc_now() {
   return buffer;
 }
 
-std::string cell_file(const fs::path& dir, int g, int r) {
-  char name[64];
-  std::snprintf(name, sizeof name, "g%d_r%d.json", g, r);
-  return (dir / "cells" / name).string();
+/// The scenario as scenario.json records it: the source with its fingerprint.
+nlohmann::json recorded_scenario(const Scenario& s) {
+  nlohmann::json recorded = s.source;
+  recorded["fingerprint"] = s.fingerprint;
+  return recorded;
 }
 
-/// The study directory holds this scenario, or is new (then the scenario is written).
+/// The study directory holds this scenario, or is new (then the scenario is written, once the
+/// cells already there, if any, are found to be its). Clears the temporaries that killed runs
+/// left there.
 void claim_study_dir(const fs::path& dir, const Scenario& s) {
+  remove_stale_temporaries(dir.string());
+  remove_stale_temporaries((dir / "cells").string());
   const std::string path = (dir / "scenario.json").string();
   if (fs::exists(path)) {
-    if (read_json_file(path) != s.source) {
+    if (read_json_file(path) != recorded_scenario(s)) {
       throw std::invalid_argument(dir.string() + " holds the results of a different version of study \"" + s.name +
                                   "\"; choose another --out, or delete that directory to start over");
     }
     return;
   }
-  write_file_atomically(path, s.source.dump(2) + "\n");
+  read_cells(dir.string(), s);
+  write_file_atomically(path, recorded_scenario(s).dump(2) + "\n");
+}
+
+/// Refuses an output path inside one of the directories merged, so a merge never overwrites a
+/// shard's files.
+void check_outside_shards(const std::string& out_path, const std::vector<std::string>& study_dirs) {
+  const fs::path out = fs::weakly_canonical(fs::absolute(out_path));
+  for (const std::string& d : study_dirs) {
+    fs::path shard = fs::weakly_canonical(fs::absolute(d));
+    if (!shard.has_filename()) shard = shard.parent_path();  // "DIR/" names DIR
+    const auto [shard_end, out_end] = std::mismatch(shard.begin(), shard.end(), out.begin(), out.end());
+    if (shard_end == shard.end()) {
+      throw std::invalid_argument("merge: --out " + out_path + " is inside shard directory " + d +
+                                  "; write the table outside the shards");
+    }
+  }
 }
 
 }  // namespace
@@ -70,21 +94,9 @@ Shard parse_shard(const std::string& text) {
   return shard;
 }
 
-std::vector<CellResult> read_cells(const std::string& study_dir) {
-  std::vector<CellResult> cells;
-  const fs::path dir = fs::path(study_dir) / "cells";
-  if (!fs::exists(dir)) return cells;
-  std::vector<fs::path> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() == ".json") files.push_back(e.path());  // *.tmp.* files are unfinished writes
-  }
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) cells.push_back(cell_from_json(read_json_file(f.string()), f.string() + ": $"));
-  return cells;
-}
-
 StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   const fs::path dir = fs::path(options.out_dir) / s.name;
+  const DirectoryLock lock(dir.string());
   claim_study_dir(dir, s);
   const std::string started = utc_now();
 
@@ -95,10 +107,13 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   StudyOutcome outcome;
   outcome.study_dir = dir.string();
   const long total = static_cast<long>(s.grid.size()) * s.seed_count;
+  std::vector<bool> on_disk(static_cast<std::size_t>(total), false);
+  for (const CellOnDisk& c : read_cells(dir.string(), s))
+    on_disk[static_cast<std::size_t>(c.cell.grid_index) * s.seed_count + c.cell.replicate] = true;
   for (long i = options.shard.index; i < total; i += options.shard.count) {
     const Task t{static_cast<int>(i / s.seed_count), static_cast<int>(i % s.seed_count)};
     ++outcome.cells_in_shard;
-    if (fs::exists(cell_file(dir, t.grid, t.replicate))) {
+    if (on_disk[static_cast<std::size_t>(i)]) {
       ++outcome.cells_resumed;
     } else {
       tasks.push_back(t);
@@ -110,6 +125,7 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   const int threads =
       std::max(1, std::min<int>(options.threads > 0 ? options.threads : std::thread::hardware_concurrency(),
                                 static_cast<int>(std::max<std::size_t>(tasks.size(), 1))));
+  check_memory(s, cases, threads);
   ProgressBar progress(s.name, static_cast<long>(tasks.size()), options.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<long> finished{0};
@@ -127,9 +143,10 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
       if (i >= tasks.size()) return;
       const Task t = tasks[i];
       try {
-        const CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
-                                         &truth_cache, &workspace);
-        write_file_atomically(cell_file(dir, t.grid, t.replicate), to_json(cell).dump() + "\n");
+        CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
+                                   &truth_cache, &workspace);
+        cell.fingerprint = s.fingerprint;
+        write_file_atomically(cell_file(dir.string(), t.grid, t.replicate), to_json(cell).dump() + "\n");
         ++finished;
         progress.advance();
       } catch (...) {
@@ -147,7 +164,7 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   outcome.cells_run = finished.load();
   outcome.interrupted = outcome.cells_resumed + outcome.cells_run < outcome.cells_in_shard;
 
-  std::vector<CellResult> cells = read_cells(dir.string());
+  const std::vector<CellResult> cells = join_cells(read_cells(dir.string(), s));
   if (static_cast<long>(cells.size()) == total) {
     const nlohmann::json run_info = {
         {"started", started},
@@ -162,9 +179,9 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
 
 void merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path) {
   if (study_dirs.empty()) throw std::invalid_argument("merge: name at least one shard directory");
+  check_outside_shards(out_path, study_dirs);
   const std::string started = utc_now();
   nlohmann::json source;
-  std::vector<CellResult> cells;
   for (const std::string& d : study_dirs) {
     const std::string scenario_path = (fs::path(d) / "scenario.json").string();
     if (!fs::exists(scenario_path)) {
@@ -175,17 +192,13 @@ void merge_studies(const std::vector<std::string>& study_dirs, const std::string
     if (source.is_null()) source = this_source;
     if (this_source != source)
       throw std::invalid_argument(d + ": holds a different scenario than " + study_dirs.front());
-    for (CellResult& c : read_cells(d)) cells.push_back(std::move(c));
   }
   const Scenario s = parse_scenario(source, study_dirs.front() + "/scenario.json");
-  std::sort(cells.begin(), cells.end(), [](const CellResult& a, const CellResult& b) {
-    return std::tie(a.grid_index, a.replicate) < std::tie(b.grid_index, b.replicate);
-  });
-  cells.erase(std::unique(cells.begin(), cells.end(),
-                          [](const CellResult& a, const CellResult& b) {
-                            return a.grid_index == b.grid_index && a.replicate == b.replicate;
-                          }),
-              cells.end());
+  std::vector<CellOnDisk> found;
+  for (const std::string& d : study_dirs) {
+    for (CellOnDisk& c : read_cells(d, s)) found.push_back(std::move(c));
+  }
+  const std::vector<CellResult> cells = join_cells(std::move(found));
   const nlohmann::json run_info = {{"merged_from", study_dirs}, {"started", started}, {"finished", utc_now()}};
   write_file_atomically(out_path, build_table(s, cells, run_info).dump(2) + "\n");
 }

@@ -4,9 +4,12 @@
 // run on different machines join into the table a single machine would have written.
 //
 // Layout of the output directory OUT/NAME/:
-//   scenario.json      the scenario as given (a rerun into the same directory must match it)
-//   cells/g<G>_r<R>.json  one finished cell (grid point G, replicate R)
+//   scenario.json      the scenario as given, with its fingerprint (a rerun into the same
+//                      directory must match it)
+//   cells/g<G>_r<R>.json  one finished cell (grid point G, replicate R), with the fingerprint
 //   table.json         the results table, once every cell is there
+//   .lock              held by the run writing the directory (bench/io/directory_lock.h): a
+//                      second run on it is refused with the holder's pid, not mixed in
 
 #include <atomic>
 #include <string>
@@ -44,9 +47,6 @@ struct StudyOutcome {
 };
 
 StudyOutcome run_study(const Scenario& scenario, const StudyOptions& options);
-
-/// Reads every finished cell in study_dir/cells (errors name the file).
-std::vector<CellResult> read_cells(const std::string& study_dir);
 
 /// Joins shard directories of one study into a table at out_path (errors if they are of different
 /// studies or cells are missing).

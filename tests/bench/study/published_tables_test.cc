@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/io/json_document.h"
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
@@ -25,7 +26,7 @@ TEST_P(PublishedTable, AFreshRunGivesTheCommittedRows) {
   const fs::path committed = source / "results/studies" / study / "table.json";
   ASSERT_TRUE(fs::exists(committed)) << committed << " is missing: run scripts/demo.sh";
   const std::string scenario_path = (source / "bench/scenarios" / (study + ".json")).string();
-  const Scenario scenario = parse_scenario(read_json_document(scenario_path), scenario_path);
+  const Scenario scenario = parse_scenario(read_json_file(scenario_path), scenario_path);
   const fs::path out = fs::temp_directory_path() / ("stobench_published_" + study + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
   StudyOptions options;
