@@ -5,13 +5,15 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
 
 namespace stobench {
 
 /// Thrown by a command stopped by SIGINT or SIGTERM after keeping its finished work; the command
-/// line exits with 130, the shell's code for an interrupted program.
+/// line exits with the shell's code for that signal, 128 + its number (bench/io/stop_signals.h).
 struct Interrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  Interrupted(const std::string& what, int signal) : std::runtime_error(what), exit_code(128 + signal) {}
+  int exit_code;
 };
 
 /// Where a command writes when no --out is given: a working directory under the current one,

@@ -1,6 +1,5 @@
 // stobench run, merge, report, list: studies described by scenario files.
 
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include "bench/io/json_document.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
+#include "bench/io/stop_signals.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
 #include "bench/study/result_table.h"
@@ -21,10 +21,6 @@
 
 namespace stobench {
 namespace {
-
-std::atomic<bool> interrupt_requested{false};
-
-extern "C" void on_interrupt(int) { interrupt_requested = true; }
 
 struct RunOptions {
   std::string scenario;
@@ -49,17 +45,15 @@ void run(const RunOptions& o) {
   options.threads = o.threads;
   options.shard = parse_shard(o.shard);
   options.progress = !o.quiet && ProgressBar::stderr_is_terminal();
-  options.stop = &interrupt_requested;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  const StopSignals stop_signals;
+  options.stop = stop_signals.requested();
   const StudyOutcome outcome = run_study(scenario, options);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   std::printf("%s: %ld cells in this shard, %ld resumed from disk, %ld run\n", scenario.name.c_str(),
               outcome.cells_in_shard, outcome.cells_resumed, outcome.cells_run);
   if (outcome.interrupted) {
-    throw Interrupted("interrupted; the finished cells are kept in " + outcome.study_dir +
-                      ", rerun the same command to resume");
+    throw Interrupted(
+        "interrupted; the finished cells are kept in " + outcome.study_dir + ", rerun the same command to resume",
+        stop_signals.received());
   }
   if (outcome.table_path.empty()) {
     std::printf("  this shard is done; when every shard is, join them with: stobench merge DIRS... --out table.json\n");

@@ -1,6 +1,6 @@
 // The stobench command line: each subcommand group registers itself (bench/cli/commands.h).
-// Exit codes: 0 success, 1 a run failed, 2 bad command line or parameters, 130 interrupted
-// (finished work kept; rerun to resume).
+// Exit codes: 0 success, 1 a run failed, 2 bad command line or parameters, 130 (SIGINT) or 143
+// (SIGTERM) interrupted (finished work kept; rerun to resume).
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const stobench::Interrupted& e) {
     std::cerr << "stobench: " << e.what() << "\n";
-    return 130;
+    return e.exit_code;
   } catch (const std::invalid_argument& e) {
     std::cerr << "stobench: error: " << e.what() << "\n";
     return 2;

@@ -1,4 +1,4 @@
-# JSON input with error paths, provenance, atomic writes and directory locks, progress, trace CSV.
+# JSON input with error paths, provenance, atomic writes, directory locks and stop signals, progress, trace CSV.
 
 # The commit that built the binary, refreshed at every build (cheap: rewritten only on change).
 set(STOBENCH_GIT_COMMIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cc)
@@ -15,7 +15,7 @@ set(STOBENCH_BUILD_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSI
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off" STOBENCH_BUILD_FLAGS)
 configure_file(build_info.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
 
-add_library(bench_io directory_lock.cc json_document.cc json_reader.cc progress_bar.cc provenance.cc ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
+add_library(bench_io directory_lock.cc json_document.cc json_reader.cc progress_bar.cc provenance.cc stop_signals.cc ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
             ${STOBENCH_GIT_COMMIT_SOURCE})
 add_dependencies(bench_io stobench_git_commit)
 target_link_libraries(bench_io PUBLIC estimators)

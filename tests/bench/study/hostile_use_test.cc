@@ -427,5 +427,57 @@ TEST_F(HostileUse, AStudyOfTooManyCellsIsRefused) {
                  {path + ": $.seeds: 100000 grid points × 1000000 seeds make 1e+11 cells, more than 1000000"});
 }
 
+// Signals.
+
+/// Two cells of 2e6 samples each (about 2.3 s each on one idle core, measured).
+nlohmann::json long_cells_study(const std::string& name) {
+  nlohmann::json study = tiny_study(name);
+  study["sampling"] = {{"delta", 1e-5}, {"duration", 20.0}};
+  study["estimators"].erase(1);
+  return study;
+}
+
+/// Waits for the child and returns its exit code (-1 if it did not exit).
+int exit_code_of(pid_t child) {
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST_F(HostileUse, SigtermStopsAfterTheCellInProgressWithCode143) {
+  // SIGTERM exited 130, SIGINT's code, before.
+  const std::string path = write("term.json", long_cells_study("term").dump());
+  const pid_t child = start_run(path, dir_ / "out");
+  ASSERT_GT(child, 0);
+  const fs::path study = dir_ / "out" / "term";
+  while (!fs::exists(study / "scenario.json")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(child, SIGTERM);
+  EXPECT_EQ(exit_code_of(child), 143);
+  EXPECT_FALSE(fs::exists(study / "table.json"));
+  const testing::CommandResult resumed = testing::run_command(run_line(path));
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("1 resumed from disk, 1 run"), std::string::npos) << resumed.output;
+}
+
+TEST_F(HostileUse, ASecondSigintStopsAtOnceKeepingTheFinishedCells) {
+  // Two SIGINTs did nothing until the cell in progress ended, before.
+  const std::string path = write("twice.json", long_cells_study("twice").dump());
+  const pid_t child = start_run(path, dir_ / "out");
+  ASSERT_GT(child, 0);
+  const fs::path cells = dir_ / "out" / "twice" / "cells";
+  ASSERT_TRUE(wait_for_cells(cells, 1));  // the second cell is running now
+  ::kill(child, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto second = std::chrono::steady_clock::now();
+  ::kill(child, SIGINT);
+  EXPECT_EQ(exit_code_of(child), 130);
+  EXPECT_LT(std::chrono::steady_clock::now() - second, std::chrono::milliseconds(1000))
+      << "the second SIGINT waited for the cell in progress (about 2 s)";
+  long finished = 0;
+  for (const auto& e : fs::directory_iterator(cells)) finished += e.path().extension() == ".json";
+  EXPECT_EQ(finished, 1);
+}
+
 }  // namespace
 }  // namespace stobench
