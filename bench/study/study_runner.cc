@@ -179,7 +179,6 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
 
 void merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path) {
   if (study_dirs.empty()) throw std::invalid_argument("merge: name at least one shard directory");
-  check_outside_shards(out_path, study_dirs);
   const std::string started = utc_now();
   nlohmann::json source;
   for (const std::string& d : study_dirs) {
@@ -193,6 +192,7 @@ void merge_studies(const std::vector<std::string>& study_dirs, const std::string
     if (this_source != source)
       throw std::invalid_argument(d + ": holds a different scenario than " + study_dirs.front());
   }
+  check_outside_shards(out_path, study_dirs);
   const Scenario s = parse_scenario(source, study_dirs.front() + "/scenario.json");
   std::vector<CellOnDisk> found;
   for (const std::string& d : study_dirs) {

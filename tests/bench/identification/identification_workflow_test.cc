@@ -131,7 +131,7 @@ TEST(IdentificationWorkflow, MalformedAndMismatchedIdentificationFilesExitTwoNam
   const nlohmann::json good = read_json(id);
 
   std::ofstream(dir / "not_json.json") << "{\"schema\": ";
-  expect_rejected(dir, scenario, (dir / "not_json.json").string(), "not_json.json: not valid JSON");
+  expect_rejected(dir, scenario, (dir / "not_json.json").string(), "not_json.json: $.schema: not valid JSON");
   expect_rejected(dir, scenario, (dir / "missing.json").string(), "missing.json: cannot open the file");
 
   nlohmann::json wrong_schema = good;
