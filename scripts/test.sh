@@ -8,8 +8,10 @@
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
 #              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
 #              test (SANITIZE_EXCLUDE below), then each libFuzzer target of tests/fuzz for
-#              STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed corpus, with libFuzzer's seed
-#              STOBENCH_FUZZ_SEED (default 1).
+#              STOBENCH_FUZZ_SECONDS seconds (default 40) from its seed corpus
+#              (tests/fuzz/corpus/NAME/), with its dictionary of JSON keys if it has one
+#              (tests/fuzz/NAME.dict), inputs up to 1 MB, and libFuzzer's seed STOBENCH_FUZZ_SEED
+#              (default 1).
 # Usage: scripts/test.sh [--quick]      (--quick: install, format and release only)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,7 +22,7 @@ for arg in "$@"; do
     *) echo "scripts/test.sh: unknown argument '$arg' (known: --quick)" >&2; exit 2 ;;
   esac
 done
-fuzz_seconds="${STOBENCH_FUZZ_SECONDS:-30}"
+fuzz_seconds="${STOBENCH_FUZZ_SECONDS:-40}"
 # libFuzzer's seed: fixed, so a run explores the same inputs first and a failure can be rerun.
 fuzz_seed="${STOBENCH_FUZZ_SEED:-1}"
 log_dir="$(mktemp -d)"
@@ -92,8 +94,10 @@ if [ "$quick" -eq 0 ]; then
     artifacts="$repo/build-sanitize/artifacts"  # kept: a crashing input is the regression test to write
     mkdir -p "$work" "$artifacts"
     cp "$corpus"/* "$work"/
+    dict=()
+    if [ -f "$repo/tests/fuzz/$(basename "$corpus").dict" ]; then dict=(-dict="$repo/tests/fuzz/$(basename "$corpus").dict"); fi
     if "$repo/build-sanitize/tests/fuzz/$target" "$work" -max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
-         -artifact_prefix="$artifacts/$target-" -print_final_stats=1 >"$log_dir/$target.log" 2>&1; then
+         -max_len=1048576 "${dict[@]}" -artifact_prefix="$artifacts/$target-" -print_final_stats=1 >"$log_dir/$target.log" 2>&1; then
       echo "fuzz: $target ran ${fuzz_seconds} s with no crash ($(grep -m1 -Eo 'stat::number_of_executed_units: *[0-9]+' "$log_dir/$target.log" | grep -Eo '[0-9]+') inputs)"
       passed=$((passed + 1))
     else
