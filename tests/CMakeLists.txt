@@ -4,6 +4,16 @@ include(GoogleTest)
 add_library(test_support STATIC support/allocation_counter.cc support/run_command.cc)
 target_link_libraries(test_support PUBLIC stobench_options)
 
+# The LaTeX of `report --format latex` is compiled where pdflatex is installed (Debian
+# texlive-latex-base and texlive-latex-recommended, for booktabs); scripts/install_deps.sh does not
+# install them (about 50 MB and over a minute), so elsewhere it is checked structurally only and
+# the compile test reports itself skipped.
+find_program(STOBENCH_PDFLATEX pdflatex)
+if(NOT STOBENCH_PDFLATEX)
+  set(STOBENCH_PDFLATEX "")
+  message(STATUS "pdflatex not found: the LaTeX tables are checked structurally, not compiled")
+endif()
+
 # What every test binary compiles and links with; the definitions are the same for all, so they
 # share one precompiled header (with GoogleTest's).
 function(stobench_test_settings target)
@@ -12,7 +22,8 @@ function(stobench_test_settings target)
   target_compile_definitions(${target} PRIVATE
     STOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STOBENCH_BINARY="$<TARGET_FILE:stobench>"
-    STOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    STOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    STOBENCH_PDFLATEX="${STOBENCH_PDFLATEX}")
 endfunction()
 
 if(STOBENCH_PCH)
@@ -75,15 +86,8 @@ stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SO
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)
 stobench_add_test(table_formats_test bench/study/table_formats_test.cc)
-# The LaTeX of `report --format latex` is compiled where pdflatex is installed (Debian
-# texlive-latex-base and texlive-latex-recommended, for booktabs); scripts/install_deps.sh does not
-# install them (about 50 MB and over a minute), so elsewhere it is checked structurally only.
-find_program(STOBENCH_PDFLATEX pdflatex)
-if(STOBENCH_PDFLATEX)
-  target_compile_definitions(table_formats_test PRIVATE STOBENCH_PDFLATEX="${STOBENCH_PDFLATEX}")
-else()
-  message(STATUS "pdflatex not found: the LaTeX tables are checked structurally, not compiled")
-endif()
+stobench_add_test(json_document_test bench/io/json_document_test.cc)
+stobench_add_test(hostile_use_test bench/study/hostile_use_test.cc)
 
 # The rooms' include direction (docs/architecture.md), checked on every include of the tree.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

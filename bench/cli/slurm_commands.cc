@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
+#include "bench/io/json_document.h"
 #include "bench/io/json_reader.h"
 #include "bench/io/provenance.h"
 #include "bench/io/shell_quote.h"
@@ -121,7 +122,7 @@ std::string sbatch(const std::vector<std::string>& arguments) {
 }
 
 void submit(const SlurmOptions& o) {
-  const Scenario scenario = parse_scenario(read_json_document(o.scenario), o.scenario);
+  const Scenario scenario = parse_scenario(read_json_file(o.scenario), o.scenario);
   const long cells = static_cast<long>(scenario.grid.size()) * scenario.seed_count;
   if (o.shards > cells) {
     throw std::invalid_argument("--shards " + std::to_string(o.shards) + ": study " + scenario.name + " has " +

@@ -207,9 +207,12 @@ TEST(TableReport, TheCommandLineTakesAFormat) {
   EXPECT_NE(bad.output.find("--format"), std::string::npos) << bad.output;
 }
 
-#ifdef STOBENCH_PDFLATEX
 // Every published study table, as LaTeX, compiles in a plain article with booktabs.
 TEST(TableLatex, EveryPublishedTableCompilesWithPdflatex) {
+  if (std::string(STOBENCH_PDFLATEX).empty()) {
+    GTEST_SKIP() << "pdflatex is not installed (Debian texlive-latex-base, texlive-latex-recommended): the LaTeX is "
+                    "checked structurally only";
+  }
   const fs::path dir = fs::temp_directory_path() / ("stobench_latex_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream document(dir / "paper.tex");
@@ -233,7 +236,6 @@ TEST(TableLatex, EveryPublishedTableCompilesWithPdflatex) {
   EXPECT_TRUE(fs::exists(dir / "paper.pdf"));
   if (!HasFailure()) fs::remove_all(dir);
 }
-#endif
 
 }  // namespace
 }  // namespace stobench
