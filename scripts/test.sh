@@ -32,6 +32,7 @@ trap 'rm -rf "$log_dir"' EXIT
 
 passed=0
 failed=0
+skipped=0
 stage_times=()
 stage_start=0
 begin_stage() {
@@ -60,7 +61,11 @@ run_ctest() {
   local total fails
   fails="$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\1/' <<<"$line")"
   total="$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\2/' <<<"$line")"
-  passed=$((passed + total - fails))
+  # ctest counts a skipped test (exit 77: data not on this machine) among the passed ones.
+  local skips
+  skips="$(grep -c -E '\*\*\*Skipped' "$log_dir/$name.log" || true)"
+  passed=$((passed + total - fails - skips))
+  skipped=$((skipped + skips))
   failed=$((failed + fails))
   if [ "$status" -ne 0 ] && [ "$fails" -eq 0 ]; then failed=$((failed + 1)); fi
 }
@@ -126,5 +131,5 @@ fi
 
 echo "== stage times"
 printf '  %s\n' "${stage_times[@]}"
-echo "tests: $passed passed, $failed failed"
+echo "tests: $passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ]
