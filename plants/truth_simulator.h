@@ -39,6 +39,10 @@ namespace stobench {
 
 /// How finely the truth is integrated between two samples.
 struct TruthIntegratorOptions {
+  /// The most RK4 substeps of one sample interval (their count is an int; a max_substep that
+  /// asks for more is refused, never truncated).
+  static constexpr double kMaxSubsteps = 1e7;
+
   double max_substep = 1e-5;  ///< the RK4 step never exceeds this [s]
   int min_substeps = 4;       ///< at least this many RK4 steps per sample interval
   /// For dynamic friction: the largest h σ0 |v| / g(v) of one RK4 piece (stability limit 2.78).
@@ -95,7 +99,13 @@ class TruthSimulator {
   /// Integrates over [t, t + dt) with the input u held constant (zero-order hold).
   void advance(double dt, const V& u) {
     require_positive(dt, "truth.advance dt");
-    const int substeps = std::max(options_.min_substeps, static_cast<int>(std::ceil(dt / options_.max_substep)));
+    const double needed = std::ceil(dt / options_.max_substep);
+    if (!(needed <= TruthIntegratorOptions::kMaxSubsteps)) {
+      throw std::invalid_argument("truth.advance: an interval of " + describe_value(dt) + " s needs " +
+                                  describe_value(needed) + " RK4 substeps of truth_integrator.max_substep = " +
+                                  describe_value(options_.max_substep) + " s, more than 1e7; increase max_substep");
+    }
+    const int substeps = std::max(options_.min_substeps, static_cast<int>(needed));
     const double h = dt / substeps;
     const double t_end = t_ + dt;
     for (int i = 0; i < substeps; ++i) {

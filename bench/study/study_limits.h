@@ -9,12 +9,13 @@
 
 #include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
+#include "plants/truth_simulator.h"
 
 namespace stobench {
 
-inline constexpr long kMaxCells = 1000000;              ///< grid points × seeds of one study
-inline constexpr double kMaxTruthStepsPerSample = 1e7;  ///< RK4 substeps in one sample interval (an int)
-inline constexpr double kMaxTruthStepsPerCell = 1e10;   ///< about 50 min of truth per cell
+inline constexpr long kMaxCells = 1000000;  ///< grid points × seeds of one study
+inline constexpr double kMaxTruthStepsPerSample = TruthIntegratorOptions::kMaxSubsteps;  ///< in one sample interval
+inline constexpr double kMaxTruthStepsPerCell = 1e10;  ///< about 50 min of truth per cell
 
 /// The estimated cost of one cell of a case.
 struct CellCost {

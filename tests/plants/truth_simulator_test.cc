@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "plants/mass_spring.h"
 #include "plants/pendulum.h"
@@ -135,6 +137,24 @@ TEST(TruthIntegrator, RejectsBadOptions) {
   TruthSimulator<MassSpring> sim(MassSpring{}, {});
   sim.reset(0.0, Vec<1>(0.0), Vec<1>(0.0));
   EXPECT_THROW(sim.advance(-1e-3, Vec<1>(0.0)), std::invalid_argument);
+}
+
+TEST(TruthSimulator, AMaxSubstepAskingForMoreThanItsCapIsRefusedNotTruncated) {
+  // 1e-3 s in steps of 1e-15 s is 1e12 substeps: as an int it would wrap to a coarse truth.
+  for (const double max_substep : {1e-15, 1e-11}) {
+    TruthSimulator<MassSpring> sim(MassSpring{}, {.max_substep = max_substep});
+    sim.reset(0.0, Vec<1>(0.1), Vec<1>(0.0));
+    try {
+      sim.advance(1e-3, Vec<1>(0.0));
+      ADD_FAILURE() << max_substep << " was integrated";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("more than 1e7; increase max_substep"), std::string::npos) << e.what();
+    }
+  }
+  // Below the cap it integrates (1e-3 s in steps of 1e-9 s: 1e6 substeps).
+  TruthSimulator<MassSpring> fine(MassSpring{}, {.max_substep = 1e-9});
+  fine.reset(0.0, Vec<1>(0.1), Vec<1>(0.0));
+  EXPECT_NO_THROW(fine.advance(1e-3, Vec<1>(0.0)));
 }
 
 }  // namespace
