@@ -224,12 +224,7 @@ std::string table_markdown(const nlohmann::json& table) {
         out << "\n\n";
       }
       out << "| estimator | converged |";
-      for (const TableColumn& c : columns) {
-        const std::string unit = column_unit(c, unit_of_position);
-        out << " " << c.heading;
-        if (!unit.empty()) out << " [" << unit << "]";
-        out << " |";
-      }
+      for (const TableColumn& c : columns) out << " " << with_unit(c.heading, column_unit(c, unit_of_position)) << " |";
       out << "\n|---|---|";
       for (std::size_t i = 0; i < columns.size(); ++i) out << "---|";
       out << "\n";

@@ -53,6 +53,10 @@ const nlohmann::json& column_summary(const nlohmann::json& row, const TableColum
   return column.block.empty() ? row.at(column.metric) : row.at(column.block).at(column.metric);
 }
 
+std::string with_unit(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " [" + unit + "]";
+}
+
 std::string position_unit(const nlohmann::json& table) { return scenario_string(table, {"units", "position"}); }
 
 std::string column_unit(const TableColumn& column, const std::string& position_unit) {

@@ -40,6 +40,9 @@ std::string position_unit(const nlohmann::json& table);
 /// The unit of a column: "s", the position unit, it per second, or "" (a ratio, a count, or no unit given).
 std::string column_unit(const TableColumn& column, const std::string& position_unit);
 
+/// "NAME [UNIT]", or NAME when there is no unit: a heading of the Markdown and CSV tables.
+std::string with_unit(const std::string& name, const std::string& unit);
+
 /// FIELD of SUMMARY printed with FORMAT, or "–" if it is null (no run gave a value).
 std::string format_statistic(const nlohmann::json& summary, const char* field, const char* format);
 

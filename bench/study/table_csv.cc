@@ -16,11 +16,6 @@ std::string csv_field(const std::string& text) {
   return quoted + "\"";
 }
 
-std::string with_unit(const std::string& name, const std::string& unit) {
-  if (unit.empty()) return name;
-  return name + " [" + unit + "]";
-}
-
 /// The shortest text that reads back as the table's double, bit for bit; empty if null.
 std::string csv_number(const nlohmann::json& v) { return v.is_null() ? "" : v.dump(); }
 
