@@ -17,15 +17,17 @@
 //  - update() never uses a sample with a NaN, ±Inf or wildly out-of-range coordinate: it skips
 //    the correction and only predicts (estimators/measurement_screen.h has the policy), and
 //    rejected_measurements() counts such samples since reset().
-//  - name() is a stable identifier; params() describes the parameters as JSON.
+//  - name() is a stable identifier. Each estimator's parameters are readable through accessors
+//    (gains(), parameters(), delta(), model()); the bench writes them as JSON
+//    (bench/registry/estimator_params.h), so the observers need nothing but Eigen.
+//  - update(), propagate() and step() are noexcept: a real-time loop can call them.
 //  - Bad parameters throw std::invalid_argument at construction, with a message.
 
 #include <concepts>
-#include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "estimators/measurement_screen.h"
-#include "estimators/types.h"
+#include "stobench/estimators/measurement_screen.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 
@@ -33,20 +35,22 @@ template <class E>
 concept Estimator = requires(E e, const E ce, const Sample<E::kDim>& s, const Estimate<E::kDim>& x0) {
   { E::kDim } -> std::convertible_to<int>;
   e.reset(x0);
-  { e.update(s.t, s.y) } -> std::same_as<const Estimate<E::kDim>&>;
-  e.propagate(s.u);
-  { e.step(s) } -> std::same_as<const Estimate<E::kDim>&>;
+  { e.update(s.t, s.y) }
+  noexcept->std::same_as<const Estimate<E::kDim>&>;
+  { e.propagate(s.u) }
+  noexcept;
+  { e.step(s) }
+  noexcept->std::same_as<const Estimate<E::kDim>&>;
   { ce.estimate() } -> std::same_as<const Estimate<E::kDim>&>;
   { ce.rejected_measurements() } -> std::convertible_to<long>;
   { ce.name() } -> std::convertible_to<std::string_view>;
-  { ce.params() } -> std::same_as<nlohmann::json>;
 };
 
 /// Gives an estimator its step() from its update() and propagate() (CRTP, so nothing is virtual).
 template <class Derived, int N>
 class StepsBySample {
  public:
-  const Estimate<N>& step(const Sample<N>& s) {
+  const Estimate<N>& step(const Sample<N>& s) noexcept {
     auto& self = static_cast<Derived&>(*this);
     self.update(s.t, s.y);
     self.propagate(s.u);
@@ -55,12 +59,12 @@ class StepsBySample {
 };
 
 /// The model an observer knows: the nominal part f(t, q, qdot, u) of model (2), returning the
-/// acceleration it predicts. Implemented by plants/nominal_model.h.
+/// acceleration it predicts: a user's own model needs nothing else. plants/nominal_model.h builds
+/// one from a plant (and describes it as JSON for the bench).
 template <class M>
 concept NominalModel = requires(const M m, double t, const Vec<M::kDim>& v) {
   { M::kDim } -> std::convertible_to<int>;
   { m.acceleration(t, v, v, v) } -> std::convertible_to<Vec<M::kDim>>;
-  { m.describe() } -> std::same_as<nlohmann::json>;
 };
 
 }  // namespace stobench

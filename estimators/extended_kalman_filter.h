@@ -8,8 +8,8 @@
 //
 // Process model: one classical RK4 step of length δ with u held (zero-order hold),
 //   x_{k+1} = φ(x_k, u_k),   F_k = ∂φ/∂x (x_k, u_k)
-// with F_k from forward-mode automatic differentiation (ceres::Jet) through the same RK4 and the
-// same scalar-templated model and friction law, never a hand-written Jacobian. The Coulomb term
+// with F_k from forward-mode automatic differentiation (dual numbers, dual_number.h) through the
+// same RK4 and the same scalar-templated model and friction law, never a hand-written Jacobian. The Coulomb term
 // of a model that contains it must use a smoothed sign (NominalTerms::dry_friction_sign), or its
 // derivative would vanish almost everywhere.
 // Process noise: white acceleration of density q_v on each q̇ (the continuous white-noise
@@ -21,17 +21,15 @@
 // which stays symmetric positive semi-definite for any gain, then symmetrized against rounding.
 // Prediction: P⁻_{k+1} = F_k P⁺_k F_kᵀ + Q.
 
-#include <ceres/jet.h>
-
 #include <Eigen/LU>
 #include <cmath>
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
+#include "stobench/estimators/dual_number.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
 
 namespace stobench {
 
@@ -107,7 +105,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
 
   /// A rejected sample (measurement_screen.h) skips the measurement update: x⁺ = x⁻, P⁺ = P⁻, so
   /// the covariance grows over a gap as the model's uncertainty does.
-  const Estimate<kDim>& update(double t, const V& y) {
+  const Estimate<kDim>& update(double t, const V& y) noexcept {
     t_ = t;
     if (!screen_.accepts(y)) {
       publish();
@@ -128,9 +126,9 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     return estimate_;
   }
 
-  void propagate(const V& u) {
+  void propagate(const V& u) noexcept {
     // x⁻ = φ(x⁺, u), F = ∂φ/∂x by forward-mode autodiff.
-    using J = ceres::Jet<double, kStateDim>;
+    using J = Dual<kStateDim>;
     Vec<kStateDim, J> xj;
     for (int i = 0; i < kStateDim; ++i) xj[i] = J(x_[i], i);
     const Vec<kStateDim, J> next = transition<J>(t_, xj, u);
@@ -147,7 +145,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   /// φ(x, u): one RK4 step of length δ from time t with u held, on any scalar T.
   template <typename T>
   Vec<kStateDim, T> transition(double t, const Vec<kStateDim, T>& x, const V& u) const {
-    // The RK4 weights multiply as plain doubles: a Jet times a constant Jet would compute the
+    // The RK4 weights multiply as plain doubles: a dual times a constant dual would compute the
     // same products plus zero tangent terms (c v + 0 a), twice the work for the same result.
     const double h = delta_;
     const Vec<kStateDim, T> k1 = derivative<T>(t, x, u);
@@ -171,24 +169,9 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     return V::Zero();
   }
   std::string_view name() const { return kAugmentFriction ? "ekf_friction" : "ekf"; }
-
-  nlohmann::json params() const {
-    nlohmann::json j = {{"measurement_variance", to_json_array(params_.measurement_variance)},
-                        {"acceleration_density", to_json_array(params_.acceleration_density)},
-                        {"initial_position_variance", to_json_array(params_.initial_position_variance)},
-                        {"initial_velocity_variance", to_json_array(params_.initial_velocity_variance)},
-                        {"delta", delta_},
-                        {"process_model", "rk4_zoh_autodiff_jacobian"},
-                        {"covariance_update", "joseph"},
-                        {"augment_friction", kAugmentFriction},
-                        {"model", model_.describe()}};
-    if constexpr (kAugmentFriction) {
-      j["friction_walk_density"] = to_json_array(params_.friction_walk_density);
-      j["initial_friction_variance"] = to_json_array(params_.initial_friction_variance);
-      j["friction_sign_width"] = params_.friction_sign_width;
-    }
-    return j;
-  }
+  const Params& parameters() const { return params_; }
+  double delta() const { return delta_; }
+  const Model& model() const { return model_; }
 
  private:
   template <typename T>

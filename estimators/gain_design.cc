@@ -1,9 +1,9 @@
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 
 #include <cmath>
 #include <limits>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {
@@ -59,19 +59,6 @@ SuperTwistingGains design_gains_condition5(double f_plus, double q, double lambd
 SuperTwistingGains levant_gains(double lipschitz_bound) {
   require_positive(lipschitz_bound, "Levant's rule: lipschitz_bound L");
   return {1.1 * lipschitz_bound, 1.5 * std::sqrt(lipschitz_bound)};
-}
-
-nlohmann::json to_json(const GainCheck& check) {
-  nlohmann::json j = {
-      {"satisfied", check.satisfied}, {"alpha_exceeds_f_plus", check.alpha_exceeds_f_plus}, {"margin", check.margin}};
-  // JSON has no infinity: an unbounded lambda_min is written as null, with the reason.
-  if (std::isfinite(check.lambda_min)) {
-    j["lambda_min"] = check.lambda_min;
-  } else {
-    j["lambda_min"] = nullptr;
-    j["lambda_min_note"] = "no lambda satisfies (5) because alpha <= f_plus";
-  }
-  return j;
 }
 
 }  // namespace stobench

@@ -6,8 +6,6 @@
 // It is sufficient, not necessary: the proof's majorant curve contracts by (1 − q)/(1 + q) per
 // turn around the origin.
 
-#include <nlohmann/json.hpp>
-
 namespace stobench {
 
 struct GainCheck {
@@ -42,7 +40,5 @@ SuperTwistingGains design_gains_condition5(double f_plus, double q, double lambd
 /// Levant's robust exact differentiator rule (Levant 1998, the paper's Remark 2), for a
 /// Lipschitz bound L > 0 of the differentiated signal's derivative: λ = 1.5 sqrt(L), α = 1.1 L.
 SuperTwistingGains levant_gains(double lipschitz_bound);
-
-nlohmann::json to_json(const GainCheck& check);
 
 }  // namespace stobench

@@ -21,9 +21,8 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 
@@ -68,7 +67,7 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
   /// A rejected sample (measurement_screen.h) is replaced by the estimate's own extrapolation
   /// x̂1_k + δ x̂2_k, so that its innovation is zero to first order in δ and the step is, to that
   /// order, the model's prediction.
-  const Estimate<kDim>& update(double t, const V& y) {
+  const Estimate<kDim>& update(double t, const V& y) noexcept {
     y_ = screen_.accepts(y) ? y : (x_.q + delta_ * x_.qdot).eval();
     if (has_step_) {
       // x̂_{k+1} = (I − h A_o)⁻¹ (r_k + h L y_{k+1}), r_k from propagate.
@@ -83,7 +82,7 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
     return x_;
   }
 
-  void propagate(const V& u) {
+  void propagate(const V& u) noexcept {
     // r_k = (I + h A_o) x̂_k + δ B f_k + h L y_k
     const double h = 0.5 * delta_;
     const V f = model_.acceleration(t_, y_, x_.qdot, u);
@@ -98,12 +97,9 @@ class HighGainObserver : public StepsBySample<HighGainObserver<Model>, Model::kD
   const Estimate<kDim>& estimate() const { return x_; }
   long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return "high_gain"; }
-
-  nlohmann::json params() const {
-    return {{"a1", to_json_array(gains_.a1)},           {"a2", to_json_array(gains_.a2)},
-            {"epsilon", to_json_array(gains_.epsilon)}, {"delta", delta_},
-            {"discretization", "bilinear_tustin"},      {"model", model_.describe()}};
-  }
+  const Gains& gains() const { return gains_; }
+  double delta() const { return delta_; }
+  const Model& model() const { return model_; }
 
  private:
   Model model_;

@@ -20,10 +20,9 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/discrete_riccati.h"
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/discrete_riccati.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 
@@ -87,7 +86,7 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
 
   /// A rejected sample (measurement_screen.h) skips the measurement update: x̂ = x̂⁻. The gain
   /// stays the steady-state one (a time-varying filter would let P grow over the gap).
-  const Estimate<N>& update(double /*t*/, const V& y) {
+  const Estimate<N>& update(double /*t*/, const V& y) noexcept {
     if (screen_.accepts(y)) {
       // x̂ = x̂⁻ + K (y − H x̂⁻)
       for (int j = 0; j < N; ++j) x_[j] += gain_[j] * (y[j] - x_[j][0]);
@@ -96,7 +95,7 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
     return estimate_;
   }
 
-  void propagate(const V& /*u*/) {
+  void propagate(const V& /*u*/) noexcept {
     // x̂⁻ = F x̂
     for (int j = 0; j < N; ++j) x_[j] = f_ * x_[j];
   }
@@ -106,20 +105,12 @@ class KalmanFilter : public StepsBySample<KalmanFilter<N, kOrder>, N> {
   std::string_view name() const { return kind(); }
   static constexpr std::string_view kind() { return kOrder == 2 ? "kalman" : "kalman_ca"; }
 
+  const Params& parameters() const { return params_; }
+  double delta() const { return delta_; }
   /// Steady-state gain, prior (DARE solution) and posterior covariance of coordinate j.
   const Kinematic& gain(int j) const { return gain_[j]; }
   const KinematicMatrix& prior_covariance(int j) const { return prior_[j]; }
   const KinematicMatrix& posterior_covariance(int j) const { return posterior_[j]; }
-
-  nlohmann::json params() const {
-    nlohmann::json gains = nlohmann::json::array();
-    for (int j = 0; j < N; ++j) gains.push_back(to_json_array(gain_[j]));
-    return {{"noise_density", to_json_array(params_.noise_density)},
-            {"measurement_variance", to_json_array(params_.measurement_variance)},
-            {"delta", delta_},
-            {"kinematic_model", kOrder == 2 ? "constant_velocity" : "constant_acceleration"},
-            {"steady_state_gain", gains}};
-  }
 
  private:
   static double factorial(int n) { return n <= 1 ? 1.0 : n * factorial(n - 1); }

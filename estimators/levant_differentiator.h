@@ -9,11 +9,10 @@
 // Theorem 2 give, with sampling δ, |z0 − y| <= μ0 δ² and |z1 − ẏ| <= μ1 δ; with measurement
 // noise bounded by ε, |z1 − ẏ| = O(sqrt(ε)).
 
-#include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "estimators/gain_design.h"
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 namespace stobench {
 
@@ -25,7 +24,6 @@ struct ZeroModel {
   Vec<N, T> acceleration(double, const Vec<N, T>&, const Vec<N, T>&, const Vec<N, T>&) const {
     return Vec<N, T>::Zero();
   }
-  nlohmann::json describe() const { return {{"model", "none"}}; }
 };
 
 template <int N>
@@ -41,18 +39,15 @@ class LevantDifferentiator : public StepsBySample<LevantDifferentiator<N>, N> {
         observer_(ZeroModel<N>{}, gains(lipschitz_bound_), delta, options) {}
 
   void reset(const Estimate<N>& x0) { observer_.reset(x0); }
-  const Estimate<N>& update(double t, const V& y) { return observer_.update(t, y); }
-  void propagate(const V& u) { observer_.propagate(u); }
+  const Estimate<N>& update(double t, const V& y) noexcept { return observer_.update(t, y); }
+  void propagate(const V& u) noexcept { observer_.propagate(u); }
   const Estimate<N>& estimate() const { return observer_.estimate(); }
   long rejected_measurements() const { return observer_.rejected_measurements(); }
+  long implicit_fallbacks() const { return observer_.implicit_fallbacks(); }
   std::string_view name() const { return "levant"; }
-
-  nlohmann::json params() const {
-    nlohmann::json p = observer_.params();
-    p["lipschitz_bound"] = to_json_array(lipschitz_bound_);
-    p["gain_rule"] = "levant_1998: lambda = 1.5 sqrt(L), alpha = 1.1 L";
-    return p;
-  }
+  const V& lipschitz_bound() const { return lipschitz_bound_; }
+  /// The super-twisting scheme that differentiates (its model is zero).
+  const SuperTwistingObserver<ZeroModel<N>>& super_twisting() const { return observer_; }
 
  private:
   static V checked(const V& l) {

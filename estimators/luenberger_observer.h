@@ -21,9 +21,8 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 
@@ -77,7 +76,7 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
 
   /// A rejected sample (measurement_screen.h) is replaced by its prediction x̂1_k⁻: the innovation
   /// is zero and x̂_k = x̂_k⁻, the model's prediction alone.
-  const Estimate<kDim>& update(double t, const V& y) {
+  const Estimate<kDim>& update(double t, const V& y) noexcept {
     y_ = screen_.accepts(y) ? y : prior_.q;
     // x̂_k = x̂_k⁻ + L_d (y_k − x̂1_k⁻)
     const V e = y_ - prior_.q;
@@ -87,7 +86,7 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
     return x_;
   }
 
-  void propagate(const V& u) {
+  void propagate(const V& u) noexcept {
     // x̂⁻_{k+1} = Φ x̂_k + Γ a_k, a_k held over [t_k, t_k + δ)
     const V a = model_.acceleration(t_, y_, x_.qdot, u);
     prior_.q = x_.q + delta_ * x_.qdot + (0.5 * delta_ * delta_) * a;
@@ -97,18 +96,11 @@ class LuenbergerObserver : public StepsBySample<LuenbergerObserver<Model>, Model
   const Estimate<kDim>& estimate() const { return x_; }
   long rejected_measurements() const { return screen_.rejected(); }
   std::string_view name() const { return "luenberger"; }
+  const Gains& gains() const { return gains_; }
+  double delta() const { return delta_; }
+  const Model& model() const { return model_; }
   const V& l1() const { return l1_; }
   const V& l2() const { return l2_; }
-
-  nlohmann::json params() const {
-    return {{"omega_n", to_json_array(gains_.omega_n)},
-            {"zeta", to_json_array(gains_.zeta)},
-            {"delta", delta_},
-            {"discretization", "predictor_corrector_pole_matched"},
-            {"l1", to_json_array(l1_)},
-            {"l2", to_json_array(l2_)},
-            {"model", model_.describe()}};
-  }
 
  private:
   Model model_;

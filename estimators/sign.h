@@ -4,10 +4,8 @@
 // is needed (EKF Jacobians, fitting): tanh(v / width), or the rational v / sqrt(v² + width²).
 
 #include <cmath>
-#include <nlohmann/json.hpp>
-#include <string>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 
@@ -45,13 +43,6 @@ struct SignFunction {
         break;
     }
     return sign(v);
-  }
-
-  nlohmann::json describe() const {
-    const char* names[] = {"exact", "tanh", "rational"};
-    nlohmann::json j = {{"kind", names[static_cast<int>(kind)]}};
-    if (kind != Kind::kExact) j["width"] = width;
-    return j;
   }
 };
 

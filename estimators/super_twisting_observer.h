@@ -25,14 +25,12 @@
 // velocity reversal) the estimate needs a few τ to settle.
 
 #include <cmath>
-#include <stdexcept>
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
-#include "estimators/super_twisting_step.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/super_twisting_step.h"
 
 namespace stobench {
 
@@ -54,7 +52,8 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   };
 
   /// The fixed-point iteration on the implicit model term stops when two iterates of x̂2 agree to
-  /// this relative tolerance (a few ulps above rounding), and fails after kMaxImplicitIterations.
+  /// this relative tolerance (a few ulps above rounding). After kMaxImplicitIterations without
+  /// agreement the step falls back to the semi-implicit one and implicit_fallbacks() counts it.
   /// It contracts by about δ·‖∂f/∂x̂2‖ per iteration (δ Vs/J = 4δ for the paper's pendulum).
   static constexpr double kImplicitTolerance = 1e-14;
   static constexpr int kMaxImplicitIterations = 50;
@@ -74,13 +73,14 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
     increment_ = Estimate<kDim>{};
     equivalent_injection_ = V::Zero();
     stepped_ = false;
+    implicit_fallbacks_ = 0;
     screen_.clear();
   }
 
   /// A rejected sample (measurement_screen.h) is replaced by x̂1 itself: e1 = 0, so sign(e1) = 0
   /// and the step is the model's prediction alone, x̂1 += δ x̂2, x̂2 += δ f, with no injection;
   /// the equivalent injection holds its last value.
-  const Estimate<kDim>& update(double t, const V& y) {
+  const Estimate<kDim>& update(double t, const V& y) noexcept {
     measured_ = screen_.accepts(y);
     if (options_.discretization == Discretization::kExplicitEuler) {
       // The increment computed at t_{i-1} takes x̂ to t_i.
@@ -100,7 +100,7 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
     return x_;
   }
 
-  void propagate(const V& u) {
+  void propagate(const V& u) noexcept {
     stepped_ = true;
     if (options_.discretization == Discretization::kExplicitEuler) {
       // Eq. (9), both lines evaluated at t_i before either is applied.
@@ -123,22 +123,19 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
 
   const Estimate<kDim>& estimate() const { return x_; }
   long rejected_measurements() const { return screen_.rejected(); }
+  /// Implicit scheme: the steps since reset() whose fixed point was not reached and that took the
+  /// semi-implicit step instead (0 for the other schemes).
+  long implicit_fallbacks() const { return implicit_fallbacks_; }
   std::string_view name() const { return "super_twisting"; }
   const Gains& gains() const { return gains_; }
+  double delta() const { return delta_; }
+  const SuperTwistingOptions& options() const { return options_; }
   Discretization discretization() const { return options_.discretization; }
+  const Model& model() const { return model_; }
 
   /// The low-pass filtered injection α s: after convergence, an estimate of ξ, the acceleration
   /// the model omits (see the class comment). Zero at reset.
   const V& equivalent_injection() const { return equivalent_injection_; }
-
-  nlohmann::json params() const {
-    return {{"alpha", to_json_array(gains_.alpha)},
-            {"lambda", to_json_array(gains_.lambda)},
-            {"delta", delta_},
-            {"discretization", discretization_name(options_.discretization)},
-            {"injection_time_constant", options_.injection_time_constant},
-            {"model", model_.describe()}};
-  }
 
  private:
   /// x̂(t_i) to x̂(t_{i+1}) from the new sample y_{i+1} (super_twisting_step.h).
@@ -158,13 +155,12 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
               .all();
       next = again;
       if (converged) break;
-      // The message is built only on failure: the step allocates nothing.
       if (iteration >= kMaxImplicitIterations) {
-        throw std::invalid_argument(
-            "super_twisting.delta = " + describe_value(delta_) +
-            " is too large for the implicit model term (no fixed point reached at t = " + describe_value(t_next) +
-            "): delta times the model's velocity Lipschitz constant must be < 1; "
-            "use semi_implicit");
+        // No fixed point (δ too large for the model's velocity Lipschitz constant): this step
+        // falls back to the semi-implicit one, the model term at t_i, and is counted.
+        ++implicit_fallbacks_;
+        next = land(y_next, model_.acceleration(t_, y_, x_.qdot, u_), injection);
+        break;
       }
     }
     x_ = next;
@@ -206,6 +202,7 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   V equivalent_injection_ = V::Zero();
   bool stepped_ = false;  ///< propagate has run since the last update: the implicit step is due
   bool measured_ = true;  ///< the last sample passed the screen
+  long implicit_fallbacks_ = 0;
   MeasurementScreen screen_;
   double t_ = 0.0;
   V y_ = V::Zero();

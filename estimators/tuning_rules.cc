@@ -1,12 +1,12 @@
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/tuning_rules.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "estimators/gain_design.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 
@@ -19,16 +19,6 @@ void ScenarioKnowledge::validate() const {
   require_positive(initial_velocity_spread, "knowledge.initial_velocity_spread");
   require(std::isfinite(condition5_q) && condition5_q > 0.0 && condition5_q < 1.0,
           "knowledge.condition5_q must lie strictly between 0 and 1, got " + describe_value(condition5_q));
-}
-
-nlohmann::json ScenarioKnowledge::describe() const {
-  return {{"delta", delta},
-          {"noise_std", noise_std},
-          {"f_plus", f_plus},
-          {"acceleration_bound", acceleration_bound},
-          {"initial_position_spread", initial_position_spread},
-          {"initial_velocity_spread", initial_velocity_spread},
-          {"condition5_q", condition5_q}};
 }
 
 double sampling_bandwidth(double delta) {
@@ -46,50 +36,50 @@ double observer_bandwidth(const ScenarioKnowledge& k, double unknown_acceleratio
   return std::sqrt(unknown_acceleration_bound / effective_noise_std(k, unknown_acceleration_bound));
 }
 
-namespace {
-
-nlohmann::json ekf_params(const ScenarioKnowledge& k, bool augment) {
-  const double sigma = effective_noise_std(k, k.f_plus);
-  const double omega = observer_bandwidth(k, k.f_plus);
-  const double r = sigma * sigma;
-  const double q_v = r * k.delta * std::pow(omega, 4);
-  nlohmann::json p = {{"measurement_variance", r},
-                      {"acceleration_density", q_v},
-                      {"initial_position_variance", k.initial_position_spread * k.initial_position_spread},
-                      {"initial_velocity_variance", k.initial_velocity_spread * k.initial_velocity_spread}};
-  if (augment) {
-    p["friction_walk_density"] = q_v;
-    p["initial_friction_variance"] = k.f_plus * k.f_plus;
-    p["friction_sign_width"] = k.f_plus / omega;
-  }
-  return p;
+SuperTwistingGains super_twisting_rule(const ScenarioKnowledge& k) {
+  k.validate();
+  return design_gains_condition5(k.f_plus, k.condition5_q);
 }
 
-}  // namespace
-
-nlohmann::json tuned_params(std::string_view name, const ScenarioKnowledge& k) {
+LuenbergerDesign luenberger_rule(const ScenarioKnowledge& k) {
   k.validate();
-  if (name == "super_twisting") {
-    const SuperTwistingGains g = design_gains_condition5(k.f_plus, k.condition5_q);
-    return {{"alpha", g.alpha}, {"lambda", g.lambda}};
+  return {observer_bandwidth(k, k.f_plus), std::numbers::sqrt2 / 2.0};
+}
+
+HighGainDesign high_gain_rule(const ScenarioKnowledge& k) {
+  k.validate();
+  return {2.0, 1.0, 1.0 / observer_bandwidth(k, k.f_plus)};
+}
+
+KalmanDesign kalman_rule(const ScenarioKnowledge& k, int kinematic_order) {
+  k.validate();
+  require(kinematic_order == 2 || kinematic_order == 3, "kalman_rule: kinematic_order must be 2 or 3");
+  const double sigma = effective_noise_std(k, k.acceleration_bound);
+  const double omega = observer_bandwidth(k, k.acceleration_bound);
+  const double r = sigma * sigma;
+  return {r * k.delta * std::pow(omega, 2 * kinematic_order), r};
+}
+
+EkfDesign ekf_rule(const ScenarioKnowledge& k, bool augment_friction) {
+  k.validate();
+  const double sigma = effective_noise_std(k, k.f_plus);
+  const double omega = observer_bandwidth(k, k.f_plus);
+  EkfDesign d;
+  d.measurement_variance = sigma * sigma;
+  d.acceleration_density = d.measurement_variance * k.delta * std::pow(omega, 4);
+  d.initial_position_variance = k.initial_position_spread * k.initial_position_spread;
+  d.initial_velocity_variance = k.initial_velocity_spread * k.initial_velocity_spread;
+  if (augment_friction) {
+    d.friction_walk_density = d.acceleration_density;
+    d.initial_friction_variance = k.f_plus * k.f_plus;
+    d.friction_sign_width = k.f_plus / omega;
   }
-  if (name == "luenberger") {
-    return {{"omega_n", observer_bandwidth(k, k.f_plus)}, {"zeta", std::numbers::sqrt2 / 2.0}};
-  }
-  if (name == "high_gain") {
-    return {{"a1", 2.0}, {"a2", 1.0}, {"epsilon", 1.0 / observer_bandwidth(k, k.f_plus)}};
-  }
-  if (name == "kalman" || name == "kalman_ca") {
-    const double sigma = effective_noise_std(k, k.acceleration_bound);
-    const double omega = observer_bandwidth(k, k.acceleration_bound);
-    const double r = sigma * sigma;
-    const int power = name == "kalman" ? 4 : 6;
-    return {{"noise_density", r * k.delta * std::pow(omega, power)}, {"measurement_variance", r}};
-  }
-  if (name == "ekf") return ekf_params(k, false);
-  if (name == "ekf_friction") return ekf_params(k, true);
-  if (name == "levant") return {{"lipschitz_bound", k.acceleration_bound}};
-  throw std::invalid_argument("tuned_params: unknown estimator \"" + std::string(name) + "\"");
+  return d;
+}
+
+double levant_rule(const ScenarioKnowledge& k) {
+  k.validate();
+  return k.acceleration_bound;
 }
 
 }  // namespace stobench

@@ -31,8 +31,7 @@
 //   levant:     L = B (the bound on |q̈|), λ = 1.5 sqrt(L), α = 1.1 L (Levant 1998).
 //   super_twisting: condition (5) with α = 3 f+ (gain_design.h, design_gains_condition5), q = 0.1.
 
-#include <nlohmann/json.hpp>
-#include <string_view>
+#include "stobench/estimators/gain_design.h"
 
 namespace stobench {
 
@@ -46,7 +45,6 @@ struct ScenarioKnowledge {
   double condition5_q = 0.1;             ///< q of condition (5), for the super-twisting rule
 
   void validate() const;
-  nlohmann::json describe() const;
 };
 
 /// ω_s = 2π / (20 δ).
@@ -56,8 +54,40 @@ double effective_noise_std(const ScenarioKnowledge& k, double unknown_accelerati
 /// ω = sqrt(B / σ_eff).
 double observer_bandwidth(const ScenarioKnowledge& k, double unknown_acceleration_bound);
 
-/// The parameters the rule gives estimator `name`, in the JSON form make_estimator reads
-/// (bench/registry/estimator_set.h). Throws std::invalid_argument for an unknown name.
-nlohmann::json tuned_params(std::string_view name, const ScenarioKnowledge& k);
+// Each rule validates the knowledge and gives one value per parameter, the same for every
+// coordinate (bench/registry/tuned_params.h writes them in the form a scenario's "params" takes).
+
+struct LuenbergerDesign {
+  double omega_n = 0.0;  ///< ωn [1/s]
+  double zeta = 0.0;     ///< ζ
+};
+struct HighGainDesign {
+  double a1 = 0.0;
+  double a2 = 0.0;
+  double epsilon = 0.0;  ///< ε [s]
+};
+struct KalmanDesign {
+  double noise_density = 0.0;         ///< q_w, white acceleration (kalman) or jerk (kalman_ca)
+  double measurement_variance = 0.0;  ///< r [position²]
+};
+struct EkfDesign {
+  double measurement_variance = 0.0;       ///< r
+  double acceleration_density = 0.0;       ///< q_v
+  double initial_position_variance = 0.0;  ///< P0 of q
+  double initial_velocity_variance = 0.0;  ///< P0 of q̇
+  double friction_walk_density = 0.0;      ///< q_c (ekf_friction)
+  double initial_friction_variance = 0.0;  ///< P0 of c (ekf_friction)
+  double friction_sign_width = 0.0;        ///< w (ekf_friction)
+};
+
+SuperTwistingGains super_twisting_rule(const ScenarioKnowledge& k);
+LuenbergerDesign luenberger_rule(const ScenarioKnowledge& k);
+HighGainDesign high_gain_rule(const ScenarioKnowledge& k);
+/// kinematic_order 2: constant velocity (kalman); 3: constant acceleration (kalman_ca).
+KalmanDesign kalman_rule(const ScenarioKnowledge& k, int kinematic_order);
+/// augment_friction: also the friction level's random walk, P0 and sign width (ekf_friction).
+EkfDesign ekf_rule(const ScenarioKnowledge& k, bool augment_friction);
+/// Levant's L, the bound on |q̈|.
+double levant_rule(const ScenarioKnowledge& k);
 
 }  // namespace stobench

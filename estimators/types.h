@@ -6,7 +6,7 @@
 namespace stobench {
 
 /// Fixed-size vectors and matrices; the scalar T is double except where a model is evaluated on
-/// autodiff scalars (ceres::Jet) for Jacobians or fitting.
+/// autodiff scalars: Dual (dual_number.h) for the EKF's Jacobians, ceres::Jet for fitting.
 template <int N, typename T = double>
 using Vec = Eigen::Matrix<T, N, 1>;
 

@@ -29,8 +29,8 @@
 #include <string>
 #include <vector>
 
-#include "estimators/gain_design.h"
 #include "identification/log_csv.h"
+#include "stobench/estimators/gain_design.h"
 
 namespace stobench {
 

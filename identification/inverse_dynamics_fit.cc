@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "estimators/parameter_checks.h"
 #include "identification/zero_phase_filter.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

@@ -10,9 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "plants/mechanical_plant.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/plants/json_description.h"
+#include "stobench/plants/mechanical_plant.h"
 
 namespace stobench {
 
@@ -27,7 +28,7 @@ struct NominalTerms {
     return {{"gravity", gravity},
             {"viscous_friction", viscous_friction},
             {"dry_friction", dry_friction},
-            {"dry_friction_sign", dry_friction_sign.describe()}};
+            {"dry_friction_sign", to_json(dry_friction_sign)}};
   }
 };
 

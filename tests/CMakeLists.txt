@@ -29,7 +29,7 @@ endfunction()
 if(STOBENCH_PCH)
   add_library(stobench_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cc)
   stobench_test_settings(stobench_test_pch)
-  target_precompile_headers(stobench_test_pch PRIVATE ${STOBENCH_PCH_HEADERS} <gtest/gtest.h>)
+  target_precompile_headers(stobench_test_pch PRIVATE ${STOBENCH_PCH_HEADERS} <ceres/jet.h> <gtest/gtest.h>)
 endif()
 
 # stobench_add_test(NAME source.cc... [LIBS lib...]): one GoogleTest binary, its tests registered
@@ -74,8 +74,9 @@ stobench_add_test(luenberger_observer_test estimators/luenberger_observer_test.c
 stobench_add_test(high_gain_observer_test estimators/high_gain_observer_test.cc)
 stobench_add_test(kalman_filter_test estimators/kalman_filter_test.cc)
 stobench_add_test(levant_differentiator_test estimators/levant_differentiator_test.cc)
-stobench_add_test(extended_kalman_filter_test estimators/extended_kalman_filter_test.cc)
-stobench_add_test(registry_test bench/registry/estimator_set_test.cc bench/registry/plant_registry_test.cc)
+stobench_add_test(extended_kalman_filter_test estimators/extended_kalman_filter_test.cc estimators/dual_number_test.cc)
+stobench_add_test(registry_test bench/registry/estimator_set_test.cc bench/registry/estimator_params_test.cc
+                  bench/registry/plant_registry_test.cc)
 stobench_add_test(tuning_rules_test estimators/tuning_rules_test.cc)
 stobench_add_test(gain_tuner_test bench/tuning/gain_tuner_test.cc)
 stobench_add_test(command_line_test bench/cli/command_line_test.cc)

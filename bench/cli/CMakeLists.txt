@@ -5,4 +5,4 @@ target_link_libraries(stobench PRIVATE bench_experiments bench_tuning bench_iden
                       CLI11::CLI11)
 # build/bench/stobench, the path the README and scripts use.
 set_target_properties(stobench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-stobench_use_pch(FROM stobench_pch stobench)
+stobench_use_pch(FROM stobench_ceres_pch stobench)

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "plants/twisting_controller.h"
+#include "bench/registry/tuned_params.h"
+#include "stobench/plants/json_description.h"
+#include "stobench/plants/twisting_controller.h"
 
 namespace stobench {
 namespace {
@@ -14,22 +16,22 @@ const char* to_string(ControllerFeedback f) { return f == ControllerFeedback::kT
 
 using PaperModel = PlantNominalModel<Pendulum>;
 
-/// The observer in the loop, recording its equivalent injection after each step.
+/// The observer in the loop, recording its equivalent injection after each step (into a vector
+/// reserved for every sample beforehand, so a step does not allocate).
 class RecordingObserver : public StepsBySample<RecordingObserver, 1> {
  public:
   static constexpr int kDim = 1;
   RecordingObserver(PaperObserver& observer, std::vector<double>& injection)
       : observer_(observer), injection_(injection) {}
   void reset(const Estimate<1>& x0) { observer_.reset(x0); }
-  const Estimate<1>& update(double t, const Vec<1>& y) { return observer_.update(t, y); }
-  void propagate(const Vec<1>& u) {
+  const Estimate<1>& update(double t, const Vec<1>& y) noexcept { return observer_.update(t, y); }
+  void propagate(const Vec<1>& u) noexcept {
     observer_.propagate(u);
     injection_.push_back(observer_.equivalent_injection()[0]);
   }
   const Estimate<1>& estimate() const { return observer_.estimate(); }
   long rejected_measurements() const { return observer_.rejected_measurements(); }
   std::string_view name() const { return observer_.name(); }
-  nlohmann::json params() const { return observer_.params(); }
 
  private:
   PaperObserver& observer_;
@@ -94,7 +96,7 @@ nlohmann::json PaperExampleConfig::describe() const {
           {"velocity_band", velocity_band},
           {"accuracy_window_start", accuracy_window_start},
           {"estimators", estimators},
-          {"knowledge", paper_knowledge(*this).describe()},
+          {"knowledge", to_json(paper_knowledge(*this))},
           {"seed", nullptr},
           {"seed_note", "no randomness: noise-free measurements"}};
 }
@@ -127,6 +129,7 @@ PaperExampleRun run_paper_example(const PaperExampleConfig& config) {
       result.equivalent_injection.push_back(observer.equivalent_injection()[0]);
     }
   } else {
+    result.equivalent_injection.reserve(sampling.sample_count());
     RecordingObserver recording(observer, result.equivalent_injection);
     run = simulate_with_estimate_feedback(plant, controller, x0, sampling, recording, xhat0);
     result.estimate = std::move(run.fed_back);

@@ -2,4 +2,4 @@
 # model, and logs simulated from scenarios.
 add_library(bench_identification identification_logs.cc identification_source.cc)
 target_link_libraries(bench_identification PUBLIC bench_study identification)
-stobench_use_pch(FROM stobench_pch bench_identification)
+stobench_use_pch(FROM stobench_ceres_pch bench_identification)

@@ -18,5 +18,5 @@ configure_file(build_info.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
 add_library(bench_io directory_lock.cc json_document.cc json_reader.cc progress_bar.cc provenance.cc stop_signals.cc ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
             ${STOBENCH_GIT_COMMIT_SOURCE})
 add_dependencies(bench_io stobench_git_commit)
-target_link_libraries(bench_io PUBLIC estimators)
+target_link_libraries(bench_io PUBLIC stobench::observers nlohmann_json::nlohmann_json stobench_options)
 stobench_use_pch(FROM stobench_pch bench_io)

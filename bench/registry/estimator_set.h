@@ -18,7 +18,7 @@
 //   kalman          noise_density, measurement_variance (constant velocity)
 //   kalman_ca       noise_density, measurement_variance (constant acceleration)
 //   levant          lipschitz_bound
-// estimators/tuning_rules.h gives each name's parameters from what a scenario knows.
+// tuned_params.h gives each name's parameters from what a scenario knows (estimators/tuning_rules.h).
 // Keys a name does not read are errors (with a "did you mean"), so a typo is never a default.
 
 #include <nlohmann/json.hpp>
@@ -30,13 +30,14 @@
 #include <vector>
 
 #include "bench/io/json_reader.h"
-#include "estimators/extended_kalman_filter.h"
-#include "estimators/high_gain_observer.h"
-#include "estimators/json_vector.h"
-#include "estimators/kalman_filter.h"
-#include "estimators/levant_differentiator.h"
-#include "estimators/luenberger_observer.h"
-#include "estimators/super_twisting_observer.h"
+#include "bench/registry/estimator_params.h"
+#include "stobench/estimators/extended_kalman_filter.h"
+#include "stobench/estimators/high_gain_observer.h"
+#include "stobench/estimators/kalman_filter.h"
+#include "stobench/estimators/levant_differentiator.h"
+#include "stobench/estimators/luenberger_observer.h"
+#include "stobench/estimators/super_twisting_observer.h"
+#include "stobench/plants/json_description.h"
 
 namespace stobench {
 
@@ -169,7 +170,17 @@ std::string_view estimator_name(const AnyEstimator<Model>& estimator) {
 
 template <NominalModel Model>
 nlohmann::json estimator_params(const AnyEstimator<Model>& estimator) {
-  return std::visit([](const auto& e) { return e.params(); }, estimator);
+  return std::visit([](const auto& e) { return estimator_params(e); }, estimator);
+}
+
+/// The implicit super-twisting steps that fell back to the semi-implicit one (0 for the others).
+template <class E>
+long implicit_fallbacks_of(const E& estimator) {
+  if constexpr (requires { estimator.implicit_fallbacks(); }) {
+    return estimator.implicit_fallbacks();
+  } else {
+    return 0;
+  }
 }
 
 }  // namespace stobench

@@ -6,9 +6,9 @@
 #include "bench/io/json_reader.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/registry/tuned_params.h"
 #include "bench/study/cell_runner.h"
-#include "estimators/gain_design.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/gain_design.h"
 
 namespace stobench {
 namespace {

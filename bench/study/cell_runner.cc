@@ -13,7 +13,7 @@
 #include "bench/metrics/divergence.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
-#include "plants/nominal_model.h"
+#include "stobench/plants/nominal_model.h"
 
 namespace stobench {
 namespace {
@@ -126,6 +126,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
         EstimatorOutcome out = evaluate<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
         out.rejected_measurements = e.rejected_measurements();
+        out.implicit_fallbacks = implicit_fallbacks_of(e);
         return out;
       },
       estimator);
@@ -185,6 +186,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
               EstimatorOutcome out = evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
               out.rejected_measurements = e.rejected_measurements();
+              out.implicit_fallbacks = implicit_fallbacks_of(e);
               return out;
             },
             estimator));
@@ -278,6 +280,7 @@ nlohmann::json to_json(const CellResult& cell) {
       o["max_position_error_in_window"] = number_or_null(*e.max_position_error_in_window);
     if (e.max_velocity_error_in_window)
       o["max_velocity_error_in_window"] = number_or_null(*e.max_velocity_error_in_window);
+    if (e.implicit_fallbacks > 0) o["implicit_fallbacks"] = e.implicit_fallbacks;
     estimators.push_back(std::move(o));
   }
   return {{"grid_index", cell.grid_index},
@@ -311,6 +314,7 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     }
     o.steps = e.integer("steps", 0, 0, 1L << 40);
     o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);
+    o.implicit_fallbacks = e.integer("implicit_fallbacks", 0, 0, o.steps);
     o.diverged = e.boolean("diverged", false);
     o.ns_per_step = e.non_negative_number("ns_per_step", 0.0);
     e.finish();

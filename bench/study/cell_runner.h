@@ -17,7 +17,7 @@ namespace stobench {
 
 struct EstimatorOutcome {
   std::string label;
-  /// The estimator's resolved parameters (its params(): gains, δ, scheme, model); not written to the cell
+  /// The estimator's resolved parameters (estimator_params(): gains, δ, scheme, model); not written to the cell
   /// files, whose scenario names them.
   nlohmann::json params;
   ErrorMetrics position;  ///< of max_j |q_j − q̂_j|
@@ -32,6 +32,9 @@ struct EstimatorOutcome {
   long steps = 0;
   /// Samples the estimator rejected as NaN, ±Inf or out of range (estimators/measurement_screen.h).
   long rejected_measurements = 0;
+  /// Implicit super-twisting steps without a fixed point, taken semi-implicitly instead
+  /// (estimators/super_twisting_observer.h); written to the cell and the table only when > 0.
+  long implicit_fallbacks = 0;
   /// The estimate left every scale (bench/metrics/divergence.h): the metrics are then NaN (none), and the
   /// tables say "diverged".
   bool diverged = false;

@@ -67,13 +67,16 @@ nlohmann::json grid_parameters(const GridPoint& p) {
 nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cells) {
   const std::vector<const CellResult*> index = index_cells(s, cells);
   nlohmann::json rows = nlohmann::json::array();
+  bool any_fallback = false;
   for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
     for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
       int converged = 0, diverged = 0;
+      long implicit_fallbacks = 0;
       for (int r = 0; r < s.seed_count; ++r) {
         const EstimatorOutcome& o = cell_at(index, s, g, r).estimators.at(e);
         converged += o.velocity.convergence_time.has_value();
         diverged += o.diverged;
+        implicit_fallbacks += o.implicit_fallbacks;
       }
       // The metric summaries are over the runs that did not diverge (their metrics are NaN).
       rows.push_back(
@@ -89,6 +92,17 @@ nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cell
            {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
            {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
            {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
+      any_fallback = any_fallback || implicit_fallbacks > 0;
+    }
+  }
+  // Only in the tables of a study where an implicit scheme fell back, so the others stay as they were.
+  if (any_fallback) {
+    std::size_t i = 0;
+    for (int g = 0; g < static_cast<int>(s.grid.size()); ++g) {
+      for (std::size_t e = 0; e < s.estimator_labels.size(); ++e) {
+        rows[i++]["implicit_fallbacks"] = summary_over(
+            s, index, g, e, [](const EstimatorOutcome& o) { return static_cast<double>(o.implicit_fallbacks); });
+      }
     }
   }
   return rows;
@@ -184,6 +198,8 @@ nlohmann::json check_table(nlohmann::json table, const std::string& source_name)
     check_error_summaries(row.required("velocity"), row.child_path("velocity"));
     check_error_summaries(row.required("position"), row.child_path("position"));
     check_summary(row.required("chattering"), row.child_path("chattering"));
+    if (const nlohmann::json* fallbacks = row.optional("implicit_fallbacks"))
+      check_summary(*fallbacks, row.child_path("implicit_fallbacks"));
     row.finish();
   }
   return table;

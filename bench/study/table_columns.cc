@@ -46,6 +46,14 @@ std::vector<TableColumn> table_columns(const nlohmann::json& table) {
       break;
     }
   }
+  // And that of implicit steps taken semi-implicitly only in a study where some were.
+  for (const nlohmann::json& row : table.at("rows")) {
+    if (row.contains("implicit_fallbacks")) {
+      columns.push_back({"implicit fallbacks", "implicit fallbacks", "implicit_fallbacks", "", "implicit_fallbacks",
+                         Quantity::kCount, "%.0f"});
+      break;
+    }
+  }
   return columns;
 }
 

@@ -28,7 +28,8 @@ struct TableColumn {
   const char* format;  ///< printf format of a value in text tables
 };
 
-/// The metric columns of TABLE, in order; "rejected" only if some sensor rejected samples.
+/// The metric columns of TABLE, in order; "rejected" only if some sensor rejected samples, and
+/// "implicit fallbacks" only if some implicit super-twisting step found no fixed point.
 std::vector<TableColumn> table_columns(const nlohmann::json& table);
 
 /// The summary a column shows of ROW ({"median", "q05", "q95", ...}).

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/types.h"
-#include "plants/pendulum.h"
+#include "stobench/estimators/types.h"
+#include "stobench/plants/pendulum.h"
 
 namespace stobench {
 
@@ -24,7 +24,7 @@ class DecoupledPendulumModel {
       : inertia_(p.inertia), gravity_torque_(0.5 * p.mass * p.gravity * p.length), viscous_(p.joint_friction.viscous) {}
 
   /// The order of operations is PlantNominalModel's (u − G, − viscous, then ÷ J), so the floors
-  /// in bench/timing/step_floors.h reproduce it bit for bit. T is double, or ceres::Jet for the EKF's
+  /// in bench/timing/step_floors.h reproduce it bit for bit. T is double, or a dual number for the EKF's
   /// Jacobian (sin found by argument-dependent lookup).
   template <typename T>
   Vec<N, T> acceleration(double /*t*/, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {

@@ -11,6 +11,7 @@
 
 #include "bench/experiments/paper_example.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/registry/tuned_params.h"
 #include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/timing/step_floor_ekf.h"
 #include "bench/timing/step_floors.h"
@@ -45,9 +46,8 @@ HighGainObserver<BenchModel<N>> make_bench_high_gain() {
 }
 template <int N>
 HighGainFloor<N> make_high_gain_floor() {
-  const nlohmann::json p = make_bench_high_gain<N>().params();
-  return HighGainFloor<N>(vec_from_json<N>(p["a1"], "a1"), vec_from_json<N>(p["a2"], "a2"),
-                          vec_from_json<N>(p["epsilon"], "epsilon"), PaperExampleConfig{}.delta, BenchModel<N>());
+  const auto g = make_bench_high_gain<N>().gains();
+  return HighGainFloor<N>(g.a1, g.a2, g.epsilon, PaperExampleConfig{}.delta, BenchModel<N>());
 }
 
 template <int N>
@@ -56,12 +56,7 @@ ExtendedKalmanFilter<BenchModel<N>> make_bench_ekf() {
 }
 template <int N>
 EkfFloor<N> make_ekf_floor() {
-  const nlohmann::json p = make_bench_ekf<N>().params();
-  const EkfParams<N> e{vec_from_json<N>(p["measurement_variance"], "r"),
-                       vec_from_json<N>(p["acceleration_density"], "q_v"),
-                       vec_from_json<N>(p["initial_position_variance"], "p0_q"),
-                       vec_from_json<N>(p["initial_velocity_variance"], "p0_qdot")};
-  return EkfFloor<N>(e, PaperExampleConfig{}.delta, BenchModel<N>());
+  return EkfFloor<N>(make_bench_ekf<N>().parameters(), PaperExampleConfig{}.delta, BenchModel<N>());
 }
 
 template <int N, int kOrder>
@@ -80,12 +75,13 @@ LevantDifferentiator<N> make_bench_levant() {
 }
 template <int N>
 LevantFloor<N> make_levant_floor() {
-  const nlohmann::json p = make_bench_levant<N>().params();
+  const LevantDifferentiator<N> levant = make_bench_levant<N>();
+  const auto& sto = levant.super_twisting();
   SuperTwistingFloorGains g;
-  g.alpha = p["alpha"][0].get<double>();
-  g.lambda = p["lambda"][0].get<double>();
-  g.delta = p["delta"].get<double>();
-  g.filter_gain = -std::expm1(-g.delta / p["injection_time_constant"].get<double>());
+  g.alpha = sto.gains().alpha[0];
+  g.lambda = sto.gains().lambda[0];
+  g.delta = sto.delta();
+  g.filter_gain = -std::expm1(-g.delta / sto.options().injection_time_constant);
   return LevantFloor<N>(g, BenchModel<N>());
 }
 

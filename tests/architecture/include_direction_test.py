@@ -4,7 +4,10 @@
 A file in room R may include files of R and of the rooms the table lists for R; a test in
 tests/X/ may include what room X may, X itself and tests/support, unless the table has a row of
 its own for tests/X. Every included path must exist
-(from the repository root), and every C++ file must belong to a room of the table.
+(from the repository root), and every C++ file must belong to a room of the table. The rooms of the
+installed library (estimators, plants) are included through their installed prefix, as
+"stobench/estimators/...", everywhere, so the same line compiles in this tree and against an
+installed one; every other room is included from the repository root.
 Usage: include_direction_test.py [REPOSITORY_ROOT]   (exit 1 and one line per violation on failure)
 """
 
@@ -16,6 +19,8 @@ import sys
 ROW = re.compile(r"^\|\s*`([^`]+)`\s*\|(.*)\|\s*$")
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.MULTILINE)
 SOURCE_SUFFIXES = {".h", ".cc", ".in"}
+INSTALLED_PREFIX = "stobench/"
+INSTALLED_ROOMS = {"estimators", "plants"}
 
 
 def room_table(architecture_md):
@@ -78,8 +83,15 @@ def violations(root, table):
             continue
         text = path.read_text(encoding="utf-8", errors="replace")
         for match in INCLUDE.finditer(text):
-            included = match.group(1)
+            written = match.group(1)
             line = text.count("\n", 0, match.start()) + 1
+            included = written.removeprefix(INSTALLED_PREFIX)
+            installed_room = included.split("/", 1)[0] in INSTALLED_ROOMS
+            if installed_room != written.startswith(INSTALLED_PREFIX):
+                spelling = INSTALLED_PREFIX + included if installed_room else included
+                found.append(f"{name}:{line}: includes \"{written}\"; write it as \"{spelling}\" "
+                             f"(only {', '.join(sorted(INSTALLED_ROOMS))} are included through {INSTALLED_PREFIX})")
+                continue
             if not (root / included).is_file():
                 found.append(f"{name}:{line}: includes \"{included}\", which is not a file of the repository "
                              "(includes are written from the repository root)")

@@ -1,4 +1,4 @@
-#include "estimators/extended_kalman_filter.h"
+#include "stobench/estimators/extended_kalman_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
-#include "plants/random.h"
-#include "plants/sampled_run.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/random.h"
+#include "stobench/plants/sampled_run.h"
 
 namespace stobench {
 namespace {
@@ -51,8 +51,8 @@ TEST(ExtendedKalmanFilter, JacobianMatchesFiniteDifferencesOfTheProcessModel) {
   using S = Vec<3>;
   const S x(0.3, 0.02, 4.0);
   const Vec<1> u(0.7);
-  // F as propagate computes it: the Jets' derivative parts of the same transition.
-  using J = ceres::Jet<double, 3>;
+  // F as propagate computes it: the derivative parts of the same transition on dual numbers.
+  using J = Dual<3>;
   Vec<3, J> xj;
   for (int i = 0; i < 3; ++i) xj[i] = J(x[i], i);
   const Vec<3, J> next = ekf.transition<J>(0.0, xj, u);

@@ -1,4 +1,4 @@
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 
 #include <gtest/gtest.h>
 
@@ -42,7 +42,6 @@ TEST(Condition5, AlphaNotAboveFPlusAdmitsNoLambda) {
   EXPECT_FALSE(c.alpha_exceeds_f_plus);
   EXPECT_FALSE(c.satisfied);
   EXPECT_TRUE(std::isinf(c.lambda_min));
-  EXPECT_TRUE(to_json(c)["lambda_min"].is_null());
 }
 
 TEST(Condition5, BadInputsThrowWithMessages) {

@@ -1,4 +1,4 @@
-#include "estimators/levant_differentiator.h"
+#include "stobench/estimators/levant_differentiator.h"
 
 #include <gtest/gtest.h>
 
@@ -53,8 +53,8 @@ TEST(LevantDifferentiator, NoiseErrorScalesLikeTheSquareRootOfTheNoise) {
 
 TEST(LevantDifferentiator, GainsFollowLevantsRule) {
   const LevantDifferentiator<1> d(Vec<1>(4.0), 1e-3);
-  EXPECT_DOUBLE_EQ(d.params()["alpha"][0].get<double>(), 1.1 * 4.0);
-  EXPECT_DOUBLE_EQ(d.params()["lambda"][0].get<double>(), 1.5 * 2.0);
+  EXPECT_DOUBLE_EQ(d.super_twisting().gains().alpha[0], 1.1 * 4.0);
+  EXPECT_DOUBLE_EQ(d.super_twisting().gains().lambda[0], 1.5 * 2.0);
   EXPECT_THROW(LevantDifferentiator<1>(Vec<1>(0.0), 1e-3), std::invalid_argument);
 }
 

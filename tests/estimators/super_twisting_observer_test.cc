@@ -1,4 +1,4 @@
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 
 #include <vector>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
 #include "tests/support/allocation_counter.h"
 
 namespace stobench {
@@ -168,37 +168,35 @@ TEST(SuperTwistingObserver, EquivalentInjectionRecoversTheOmittedSpring) {
   }
 }
 
-TEST(SuperTwistingObserver, ImplicitModelTermRejectsATooLargeStep) {
+TEST(SuperTwistingObserver, ImplicitModelTermFallsBackToTheSemiImplicitStepWhenTheStepIsTooLarge) {
   // Vs/J = 2000 s⁻¹ with δ = 1e-2: the fixed point iteration on x̂2 expands by δ Vs/J = 20 and
-  // cannot converge; the observer throws instead of returning NaN.
+  // cannot converge. The step must not throw (step() is noexcept): it takes the semi-implicit
+  // step, the model term at t_i, and counts it, so its estimate is exactly the semi-implicit
+  // observer's from the same state.
   Pendulum stiff = Pendulum::paper();
   stiff.joint_friction.viscous = 100.0;
-  SuperTwistingObserver<PendulumModel> sto(PendulumModel(stiff, NominalTerms{}), {Vec<1>(20.0), Vec<1>(17.0)}, 1e-2,
-                                           {.discretization = Discretization::kImplicit});
+  const auto observer = [&](Discretization d) {
+    return SuperTwistingObserver<PendulumModel>(PendulumModel(stiff, NominalTerms{}), {Vec<1>(20.0), Vec<1>(17.0)},
+                                                1e-2, {.discretization = d});
+  };
+  SuperTwistingObserver<PendulumModel> implicit = observer(Discretization::kImplicit);
+  SuperTwistingObserver<PendulumModel> semi_implicit = observer(Discretization::kSemiImplicit);
+  const Sample<1> sample{};
+  static_assert(noexcept(implicit.step(sample)), "a real-time step must not throw");
   Estimate<1> x0;
   x0.qdot[0] = 1.0;
-  sto.reset(x0);
-  sto.step({0.0, Vec<1>(0.0), Vec<1>(0.0)});
-  try {
-    sto.step({1e-2, Vec<1>(0.0), Vec<1>(0.0)});
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("super_twisting.delta"), std::string::npos) << e.what();
+  for (auto* sto : {&implicit, &semi_implicit}) {
+    sto->reset(x0);
+    sto->step({0.0, Vec<1>(0.0), Vec<1>(0.5)});
+    sto->step({1e-2, Vec<1>(0.01), Vec<1>(0.0)});
   }
-}
-
-TEST(SuperTwistingObserver, ParamsDescribeTheGainsAndModel) {
-  SuperTwistingObserver<PendulumModel> sto(paper_model(), {Vec<1>(20.0), Vec<1>(17.0)}, 1e-5);
-  const nlohmann::json p = sto.params();
-  EXPECT_EQ(p["alpha"][0], 20.0);
-  EXPECT_EQ(p["lambda"][0], 17.0);
-  EXPECT_EQ(p["model"]["terms"]["dry_friction"], false);
-  EXPECT_EQ(p["discretization"], "explicit_euler");
-  SuperTwistingObserver<PendulumModel> implicit(
-      paper_model(), {Vec<1>(20.0), Vec<1>(17.0)}, 1e-5,
-      {.discretization = Discretization::kImplicit, .injection_time_constant = 0.02});
-  EXPECT_EQ(implicit.params()["discretization"], "implicit");
-  EXPECT_EQ(implicit.params()["injection_time_constant"], 0.02);
+  EXPECT_EQ(implicit.implicit_fallbacks(), 1);
+  EXPECT_EQ(semi_implicit.implicit_fallbacks(), 0);
+  EXPECT_TRUE(std::isfinite(implicit.estimate().qdot[0]));
+  EXPECT_EQ(implicit.estimate().q[0], semi_implicit.estimate().q[0]);
+  EXPECT_EQ(implicit.estimate().qdot[0], semi_implicit.estimate().qdot[0]);
+  implicit.reset(x0);
+  EXPECT_EQ(implicit.implicit_fallbacks(), 0);
 }
 
 TEST(SuperTwistingObserver, RejectsABadInjectionTimeConstant) {

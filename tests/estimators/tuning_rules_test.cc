@@ -1,4 +1,4 @@
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/tuning_rules.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <complex>
 #include <numbers>
 
-#include "estimators/kalman_filter.h"
+#include "stobench/estimators/kalman_filter.h"
 
 namespace stobench {
 namespace {
@@ -31,9 +31,8 @@ TEST(TuningRules, KalmanRuleGivesButterworthPolesAtTheRuleBandwidth) {
   // by s = ln(z)/δ must match within 1 % in modulus and 0.01 rad in angle (ωδ = 0.01: the
   // discrete-to-continuous discrepancy is O(ωδ)).
   const ScenarioKnowledge k = noisy();
-  const nlohmann::json p = tuned_params("kalman", k);
-  const KalmanFilter<1, 2> kf(
-      {Vec<1>(p["noise_density"].get<double>()), Vec<1>(p["measurement_variance"].get<double>())}, k.delta);
+  const KalmanDesign p = kalman_rule(k, 2);
+  const KalmanFilter<1, 2> kf({Vec<1>(p.noise_density), Vec<1>(p.measurement_variance)}, k.delta);
   Mat<2> i_kh = Mat<2>::Identity();
   i_kh.col(0) -= kf.gain(0);
   const Eigen::Vector2cd z = (i_kh * KalmanFilter<1, 2>::transition_matrix(k.delta)).eigenvalues();
@@ -46,13 +45,13 @@ TEST(TuningRules, KalmanRuleGivesButterworthPolesAtTheRuleBandwidth) {
 
 TEST(TuningRules, LinearObserversShareTheBandwidth) {
   const ScenarioKnowledge k = noisy();
-  EXPECT_DOUBLE_EQ(tuned_params("luenberger", k)["omega_n"].get<double>(), 10.0);
-  EXPECT_DOUBLE_EQ(tuned_params("high_gain", k)["epsilon"].get<double>(), 0.1);
-  EXPECT_DOUBLE_EQ(tuned_params("levant", k)["lipschitz_bound"].get<double>(), 10.0);
-  EXPECT_THROW(tuned_params("nope", k), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(luenberger_rule(k).omega_n, 10.0);
+  EXPECT_DOUBLE_EQ(high_gain_rule(k).epsilon, 0.1);
+  EXPECT_DOUBLE_EQ(levant_rule(k), 10.0);
+  EXPECT_THROW(kalman_rule(k, 4), std::invalid_argument);
   ScenarioKnowledge bad = k;
   bad.f_plus = -1.0;
-  EXPECT_THROW(tuned_params("luenberger", bad), std::invalid_argument);
+  EXPECT_THROW(luenberger_rule(bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -12,8 +12,9 @@
 
 #include "bench/experiments/paper_example.h"
 #include "bench/registry/estimator_set.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
+#include "bench/registry/tuned_params.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
 #include "tests/support/allocation_counter.h"
 
 namespace stobench {
@@ -76,7 +77,7 @@ TYPED_TEST_SUITE(EstimatorContract, Cases);
 TYPED_TEST(EstimatorContract, NameMatchesTheRegistry) {
   const auto e = TestFixture::make();
   EXPECT_EQ(e.name(), TypeParam::name);
-  EXPECT_TRUE(e.params().is_object());
+  EXPECT_TRUE(estimator_params(e).is_object());
 }
 
 TYPED_TEST(EstimatorContract, ResetsToTheGivenStateAndForgetsThePast) {

@@ -9,8 +9,8 @@
 #include "bench/experiments/paper_example.h"
 #include "bench/timing/benchmark_inputs.h"
 #include "bench/timing/step_cost_estimators.h"
-#include "estimators/super_twisting_observer.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/super_twisting_observer.h"
+#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {
@@ -132,7 +132,7 @@ TEST(StepFloors, LevantFloorIsTheDifferentiatorBitForBit) {
 TEST(StepFloors, DecoupledModelIsThePaperModelAtOneCoordinate) {
   const PaperObserver paper = make_paper_observer(PaperExampleConfig{});
   const DecoupledPendulumModel<1> decoupled;
-  const nlohmann::json model = paper.params()["model"];
+  const nlohmann::json model = estimator_params(paper)["model"];
   const PlantNominalModel<Pendulum> nominal(Pendulum::paper(), NominalTerms{});
   for (double q : {-2.0, -0.3, 0.0, 0.7853981633974483, 3.0}) {
     for (double v : {-4.0, 0.0, 1.5}) {

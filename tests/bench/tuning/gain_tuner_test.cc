@@ -10,10 +10,10 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/registry/tuned_params.h"
 #include "bench/study/case_spec.h"
 #include "bench/tuning/nelder_mead.h"
-#include "estimators/gain_design.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/gain_design.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
