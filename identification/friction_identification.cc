@@ -29,6 +29,11 @@ constexpr double kContinuityWeight = 1e3;
 constexpr double kStribeckVelocityStart = 0.1;
 // 1.4826 × MAD is the standard deviation for Gaussian residuals (Huber 1981, §5.1).
 constexpr double kMadToSigma = 1.4826;
+// f+'s residual margin adds this many standard deviations of the reference acceleration's noise.
+constexpr double kReferenceNoiseSigmas = 3.0;
+// A sample this many noise standard deviations from its neighbours' median is a spike (a Gaussian
+// sample is that far with probability 6e-7).
+constexpr double kSpikeSigmas = 5.0;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -57,16 +62,32 @@ ResidualStatistics statistics(const std::vector<double>& r) {
 /// samples k−m..k+m, written in the orthogonal basis 1, i, i² − m(m+1)/3, gives
 ///   v_k = Σ i y_{k+i} / (h Σ i²),   a_k = 2 Σ p2(i) y_{k+i} / (h² Σ p2(i)²).
 /// Valid for k in [m, n − m); the ends are left NaN.
+struct SavitzkyGolaySums {
+  double mean_i2;  ///< m(m+1)/3
+  double s1;       ///< Σ i²
+  double s2;       ///< Σ p2(i)²
+};
+
+SavitzkyGolaySums savitzky_golay_sums(int m) {
+  SavitzkyGolaySums s{m * (m + 1) / 3.0, 0.0, 0.0};
+  for (int i = -m; i <= m; ++i) {
+    s.s1 += i * i;
+    s.s2 += (i * i - s.mean_i2) * (i * i - s.mean_i2);
+  }
+  return s;
+}
+
+/// The standard deviation of the smoother's a_k for white position noise of standard deviation
+/// sigma: a_k = 2 Σ p2(i) y_{k+i} / (h² Σ p2(i)²) has variance 4 σ² / (h⁴ Σ p2(i)²).
+double savitzky_golay_acceleration_noise(double sigma, double h, int m) {
+  return 2.0 * sigma / (h * h * std::sqrt(savitzky_golay_sums(m).s2));
+}
+
 void savitzky_golay(const std::vector<double>& y, double h, int m, std::vector<double>& v, std::vector<double>& a) {
   const long n = static_cast<long>(y.size());
   v.assign(n, kNaN);
   a.assign(n, kNaN);
-  const double mean_i2 = m * (m + 1) / 3.0;
-  double s1 = 0.0, s2 = 0.0;
-  for (int i = -m; i <= m; ++i) {
-    s1 += i * i;
-    s2 += (i * i - mean_i2) * (i * i - mean_i2);
-  }
+  const auto [mean_i2, s1, s2] = savitzky_golay_sums(m);
   for (long k = m; k < n - m; ++k) {
     double num1 = 0.0, num2 = 0.0;
     for (int i = -m; i <= m; ++i) {
@@ -90,6 +111,39 @@ std::vector<double> hampel_filter(const std::vector<double>& y, int m) {
     deviation.resize(window.size());
     for (std::size_t i = 0; i < window.size(); ++i) deviation[i] = std::abs(window[i] - med);
     if (std::abs(y[k] - med) > 3.0 * kMadToSigma * median(deviation)) out[k] = med;
+  }
+  return out;
+}
+
+/// The standard deviation of white noise on y, from its second differences: y_{k+1} − 2 y_k +
+/// y_{k−1} has variance 6 σ² (the motion adds h² q̈, far below the noise of a sampled encoder),
+/// estimated robustly (1.4826 × the median absolute difference).
+double position_noise(const std::vector<double>& y) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k + 1 < y.size(); ++k) d.push_back(std::abs(y[k + 1] - 2.0 * y[k] + y[k - 1]));
+  return kMadToSigma * median(d) / std::sqrt(6.0);
+}
+
+/// Spikes removed for the reference smoother: a sample further than kSpikeSigmas σ (the position
+/// noise) from the median of its 5 neighbours is a spike, replaced by the straight line between
+/// the nearest samples that are not. A median of 5 follows a monotone motion exactly and ignores
+/// up to 2 spikes (the Hampel identifier's threshold, its window's MAD, grows with the motion
+/// across the window, about 0.007 rad at 1.4 rad/s over 21 ms, so it keeps a moving joint's
+/// spikes); the median itself is one sample's motion off, so it only detects. One 0.02 rad spike
+/// left in would move the reference smoother's a_k by 6 rad/s².
+std::vector<double> remove_spikes(const std::vector<double>& y, double sigma) {
+  const long n = static_cast<long>(y.size());
+  std::vector<bool> spike(n, false);
+  for (long k = 2; k + 2 < n; ++k) {
+    spike[k] = std::abs(y[k] - median({y[k - 2], y[k - 1], y[k], y[k + 1], y[k + 2]})) > kSpikeSigmas * sigma;
+  }
+  std::vector<double> out = y;
+  for (long k = 0; k < n; ++k) {
+    if (!spike[k]) continue;
+    long before = k, after = k;
+    while (before > 0 && spike[before]) --before;
+    while (after + 1 < n && spike[after]) ++after;
+    out[k] = y[before] + (y[after] - y[before]) * static_cast<double>(k - before) / static_cast<double>(after - before);
   }
   return out;
 }
@@ -281,10 +335,13 @@ class JointFit {
   JointFit(const MotionLog& log, int joint, const IdentificationOptions& o)
       : log_(log), joint_(joint), o_(o), law_(make_law<Law>(o)), y_(log.q[joint]), u_(log.u[joint]) {
     result_.joint = joint;
-    savitzky_golay(o.loss == RobustLoss::kNone ? y_ : hampel_filter(y_, o.smoother_half_width), log.step,
-                   o.smoother_half_width, v_, a_);
+    const std::vector<double> smoothed = o.loss == RobustLoss::kNone ? y_ : hampel_filter(y_, o.smoother_half_width);
+    savitzky_golay(smoothed, log.step, o.smoother_half_width, v_, a_);
+    position_noise_ = position_noise(y_);
+    savitzky_golay(o.loss == RobustLoss::kNone ? y_ : remove_spikes(y_, position_noise_), log.step,
+                   o.reference_half_width, reference_v_, reference_a_);
     if (!log.qdot.empty()) {
-      for (long k = 0; k < log.samples(); ++k) v_[k] = log.qdot[joint][k];
+      for (long k = 0; k < log.samples(); ++k) v_[k] = reference_v_[k] = log.qdot[joint][k];
     }
     for (long k = o.smoother_half_width; k < log.samples() - o.smoother_half_width; ++k) {
       v_max_ = std::max(v_max_, std::abs(v_[k]));
@@ -617,7 +674,7 @@ class JointFit {
 
   /// The terms of f+ with every uncertain parameter moved k standard errors towards a larger
   /// bound: friction up, J down.
-  FPlusBound f_plus_at(double k, double range, double a_max) const {
+  FPlusBound f_plus_at(double k, double range, double a_max, double residual_margin) const {
     std::array<double, L::kSize> up = theta_;
     for (int i = 0; i < Law::kParameterCount; ++i) up[i] += k * se_[i];
     const Law friction = law_.with_parameters(up.data());
@@ -634,8 +691,34 @@ class JointFit {
     f.velocity_mismatch = o_.nominal_viscous ? friction.viscous * range / j_low : 0.0;
     // The observer's G, c and J are off by up to k σ: |ΔG| + |Δc| over J, and |ΔJ| |q̈| / J.
     f.nominal_uncertainty = k * (se_[L::kGravity] + se_[L::kOffset] + se_[L::kInertia] * a_max) / j_low;
-    f.total = f.unknown_friction + f.velocity_mismatch + f.nominal_uncertainty;
+    f.residual_margin = residual_margin;
+    f.total = f.unknown_friction + f.residual_margin + f.velocity_mismatch + f.nominal_uncertainty;
     return f;
+  }
+
+  /// The observer's model error along the log, ξ̂_k = a_k − f̂(y_k, v_k, (u_{k−1} + u_k)/2), with
+  /// the reference smoother's a_k and v_k and the observer's model f̂ = (u − σ2 v − G sin y − c) / J
+  /// at the estimate (σ2 v only when nominal_viscous): the largest |ξ̂_k| with |v_k| <= range.
+  /// Unlike the fitted law's bound it sees what the law cannot represent (a Stribeck dip fitted
+  /// as Coulomb, a disturbance), as far as the smoother resolves it.
+  double observed_unknown(double range) const {
+    using std::sin;
+    const long m = o_.reference_half_width, n = log_.samples();
+    require(n > 2 * m + 1, "identification: the log has " + std::to_string(n) +
+                               " samples, too few for the reference smoother's window of " + std::to_string(2 * m + 1) +
+                               "; lower reference_half_width");
+    const Law estimate = law_.with_parameters(theta_.data());
+    const double viscous = o_.nominal_viscous ? estimate.viscous : 0.0;
+    double worst = 0.0;
+    for (long k = std::max(m, 1L); k < n - m; ++k) {
+      const double v = reference_v_[k];
+      if (std::abs(v) > range) continue;
+      const double model =
+          (0.5 * (u_[k - 1] + u_[k]) - viscous * v - theta_[L::kGravity] * sin(y_[k]) - theta_[L::kOffset]) /
+          theta_[L::kInertia];
+      worst = std::max(worst, std::abs(reference_a_[k] - model));
+    }
+    return worst;
   }
 
   /// The largest |q̈| along the log by the identified model, |u − P(v) − G sin y − c| / J with
@@ -659,8 +742,17 @@ class JointFit {
     double a_max = 0.0;
     for (long k = m; k < n - m; ++k) a_max = std::max(a_max, std::abs(a_[k]));
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
-    result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
-    result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
+    // The model error the fitted law does not cover: what the log shows beyond the law's bound
+    // at the estimate, with 3 standard deviations of the reference's noise on top (the observed
+    // maximum is one noisy sample; a peak the noise lowered is still covered with 99.9 %).
+    const double observed = observed_unknown(range);
+    const double noise = savitzky_golay_acceleration_noise(position_noise_, log_.step, o_.reference_half_width);
+    const double law_bound = f_plus_at(0.0, range, a_max, 0.0).unknown_friction;
+    const double margin = std::max(0.0, observed + kReferenceNoiseSigmas * noise - law_bound);
+    result_.f_plus = f_plus_at(o_.k_sigma, range, a_max, margin);
+    result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max, margin).total;
+    result_.f_plus.observed_unknown = observed;
+    result_.f_plus.reference_noise = noise;
     result_.f_plus.acceleration_bound = model_acceleration_bound();
     const double fp = result_.f_plus.total;
     const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
@@ -686,6 +778,8 @@ class JointFit {
   const std::vector<double>& y_;
   const std::vector<double>& u_;
   std::vector<double> v_, a_;
+  std::vector<double> reference_v_, reference_a_;  ///< of the reference smoother (f+'s observed term)
+  double position_noise_ = 0.0;                    ///< the standard deviation of y's noise
   double v_max_ = 0.0;
   SignFunction sign_{};
   double ee_scale_ = 0.0, sim_scale_ = 0.0;
@@ -719,6 +813,8 @@ void IdentificationOptions::validate() const {
   require_positive(inertia, "identify.inertia");
   require(smoother_half_width >= 2,
           "identify.smoother_half_width must be >= 2, got " + std::to_string(smoother_half_width));
+  require(reference_half_width >= 2,
+          "identify.reference_half_width must be >= 2, got " + std::to_string(reference_half_width));
   require(annealing_steps >= 1, "identify.annealing_steps must be >= 1, got " + std::to_string(annealing_steps));
   require(segment_length >= 2, "identify.segment_length must be >= 2, got " + std::to_string(segment_length));
   require(substeps >= 1, "identify.substeps must be >= 1, got " + std::to_string(substeps));
@@ -743,6 +839,7 @@ nlohmann::json IdentificationOptions::describe() const {
           {"fit_gravity", fit_gravity},
           {"fit_offset", fit_offset},
           {"smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", smoother_half_width}}},
+          {"reference_smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", reference_half_width}}},
           {"sign_annealing",
            {{"kind", "tanh"}, {"steps", annealing_steps}, {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
           {"simulation_error", simulation_error},
@@ -831,6 +928,9 @@ nlohmann::json to_json(const Identification& id) {
            {"k_sigma", id.options.k_sigma},
            {"velocity_range", j.f_plus.velocity_range},
            {"unknown_friction", j.f_plus.unknown_friction},
+           {"observed_unknown", j.f_plus.observed_unknown},
+           {"reference_noise", j.f_plus.reference_noise},
+           {"residual_margin", j.f_plus.residual_margin},
            {"velocity_mismatch", j.f_plus.velocity_mismatch},
            {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
            {"at_estimate", j.f_plus.at_estimate},

@@ -46,6 +46,9 @@ struct IdentificationOptions {
   bool fit_offset = false;      ///< fit c (otherwise c = 0)
 
   int smoother_half_width = 10;  ///< m: the smoother's window has 2m + 1 samples
+  /// m of the smoother of the reference acceleration that f+'s observed term compares the model
+  /// with (wider than the fit's: its noise falls as m^{-5/2})
+  int reference_half_width = 50;
   int annealing_steps = 4;       ///< tanh widths max|v| × 10^{-1.5}, ..., in steps of 10^{-1/2}
   bool simulation_error = true;  ///< run fit 2 (otherwise the equation error is the result)
   int segment_length = 100;      ///< samples per shooting segment
@@ -103,8 +106,15 @@ struct ResidualStatistics {
 
 /// f+ of condition (5), term by term (each an acceleration bound).
 struct FPlusBound {
-  double velocity_range = 0.0;       ///< |q̇| <= this
-  double unknown_friction = 0.0;     ///< max |ξ| = max |P_unknown(q̇)| / J, at the k-σ parameters
+  double velocity_range = 0.0;    ///< |q̇| <= this
+  double unknown_friction = 0.0;  ///< max |ξ| = max |P_unknown(q̇)| / J, at the k-σ parameters
+  /// What the log shows, whatever the law: the largest |a_k − f̂(y_k, v_k, u_k)| along the log, the
+  /// observer's model error against the reference acceleration a_k (a non-causal smoother).
+  double observed_unknown = 0.0;
+  double reference_noise = 0.0;  ///< the standard deviation of a_k's sensor noise, from the log
+  /// max(0, observed_unknown + 3 reference_noise − the fitted law's max |ξ| at the estimate): the
+  /// model error the fitted law does not cover.
+  double residual_margin = 0.0;
   double velocity_mismatch = 0.0;    ///< |f(x2) − f(x̂2)| <= σ2 |e2| / J with |e2| <= range
   double nominal_uncertainty = 0.0;  ///< k σ of G, c and J in the observer's model
   double total = 0.0;

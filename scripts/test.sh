@@ -93,10 +93,11 @@ if [ "$quick" -eq 0 ]; then
   end_stage
 fi
 
-# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications): it runs in the release
-# stage, and the faster identification tests run its code under the sanitizers. The figure test is
-# Python only: the sanitizers have nothing to check in it.
-SANITIZE_EXCLUDE='NoisyLogs|Figures'
+# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications; the model-mismatch test's
+# stiff LuGre truth and 12 identifications): they run in the release stage, and the faster
+# identification tests run their code under the sanitizers. The figure test is Python only: the
+# sanitizers have nothing to check in it.
+SANITIZE_EXCLUDE='NoisyLogs|ModelMismatch|Figures'
 
 if [ "$quick" -eq 0 ]; then
   begin_stage sanitize "one clang build with ASan + UBSan for the suite and the fuzzers"

@@ -53,7 +53,8 @@ stobench_add_test(study_runner_test bench/study/study_runner_test.cc)
 stobench_add_test(super_twisting_step_test estimators/super_twisting_step_test.cc)
 stobench_add_test(discretization_study_test bench/experiments/discretization_study_test.cc)
 stobench_add_test(log_csv_test identification/log_csv_test.cc LIBS identification)
-stobench_add_test(friction_identification_test identification/friction_identification_test.cc LIBS identification)
+stobench_add_test(friction_identification_test identification/friction_identification_test.cc
+                  identification/model_mismatch_test.cc LIBS identification)
 stobench_add_test(inverse_dynamics_test identification/zero_phase_filter_test.cc
                   identification/inverse_dynamics_fit_test.cc LIBS identification)
 stobench_add_test(identify_commands_test bench/cli/identify_commands_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/identify_commands.cc

@@ -72,8 +72,11 @@ void print_summary(const Identification& id, const MotionLog& log) {
     const FPlusBound& f = j.f_plus;
     std::printf("   f+ = %.6g over |qdot| <= %.4g (k = %g standard errors; %.6g at the estimate):\n", f.total,
                 f.velocity_range, id.options.k_sigma, f.at_estimate);
-    std::printf("        unknown friction %.4g + velocity mismatch %.4g + nominal uncertainty %.4g\n",
-                f.unknown_friction, f.velocity_mismatch, f.nominal_uncertainty);
+    std::printf(
+        "        unknown friction %.4g + residual margin %.4g + velocity mismatch %.4g + nominal uncertainty %.4g\n",
+        f.unknown_friction, f.residual_margin, f.velocity_mismatch, f.nominal_uncertainty);
+    std::printf("        (the model error the log shows: up to %.4g, reference noise %.3g)\n", f.observed_unknown,
+                f.reference_noise);
     std::printf("   largest |qddot| along the log by the identified model %.4g (the L of Levant's differentiator)\n",
                 f.acceleration_bound);
     for (const GainRecommendation& g : j.gains) {
@@ -248,6 +251,10 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_option("--substeps", id->options.substeps, "RK4 steps per sample in the cost")
       ->capture_default_str();
   identify_cmd->add_option("--smoother-half-width", id->options.smoother_half_width, "m of the 2m+1 smoother")
+      ->capture_default_str();
+  identify_cmd
+      ->add_option("--reference-half-width", id->options.reference_half_width,
+                   "m of the 2m+1 smoother of the reference acceleration f+ compares the model with")
       ->capture_default_str();
   identify_cmd->add_option("--stribeck-shape", id->options.stribeck_shape, "delta of the Stribeck law (fixed)")
       ->capture_default_str();

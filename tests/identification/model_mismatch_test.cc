@@ -1,0 +1,185 @@
+// Identification when the truth is not the fitted law: logs of a LuGre joint and of a Stribeck
+// joint, fitted with the Coulomb–viscous law (and LuGre with the Stribeck law), across noise
+// seeds. The truth is recorded every 0.1 ms, ten times finer than the log.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "identification/friction_identification.h"
+#include "identification/log_generator.h"
+#include "plants/friction_joint.h"
+#include "plants/lugre_friction.h"
+#include "plants/stribeck_friction.h"
+#include "plants/truth_simulator.h"
+
+namespace stobench {
+namespace {
+
+// The logs of friction_identification_test.cc: 1 ms sampling, a multisine of 1 N m RMS from 0.25
+// to 1.5 Hz; 4 s of it.
+const MultisineInput<1> kInput = schroeder_multisine<1>(1.0, 0.25, 6);
+constexpr double kDelta = 1e-3;
+constexpr double kDuration = 4.0;
+constexpr int kTruthPointsPerSample = 10;
+
+/// The Stribeck levels of the docs' stribeck_joint: Fc 0.25, Fs 0.4, vs 0.2 rad/s, σ2 0.2.
+const StribeckFriction kStribeck{.coulomb = 0.25, .static_friction = 0.4, .stribeck_velocity = 0.2, .viscous = 0.2};
+
+/// A state of the truth between two samples, with its true acceleration and the held input.
+struct TruthPoint {
+  double q, qdot, qddot, u;
+};
+
+struct MismatchLog {
+  MotionLog log;
+  std::vector<TruthPoint> truth;
+};
+
+/// Runs plant under kInput held over each sample interval, logging y = q exactly (the noise is
+/// added per seed) and recording the truth kTruthPointsPerSample times per interval.
+template <class Law>
+MismatchLog simulate(const FrictionJoint<Law>& plant) {
+  TruthSimulator<FrictionJoint<Law>> sim(plant, TruthIntegratorOptions{});
+  sim.reset(0.0, Vec<1>::Zero(), Vec<1>::Zero());
+  MismatchLog m;
+  m.log.q.assign(1, {});
+  m.log.u.assign(1, {});
+  m.log.step = kDelta;
+  const long samples = std::lround(kDuration / kDelta) + 1;
+  const auto record = [&](double u) {
+    // Stuck (a static law's exact stick): q̈ = 0; otherwise J q̈ = u − F.
+    const bool stuck = !DynamicFriction<Law> && sim.mode(0) == JointMode::kStuck;
+    const double qddot = stuck ? 0.0 : (u - sim.friction_force()[0]) / plant.inertia;
+    m.truth.push_back({sim.q()[0], sim.qdot()[0], qddot, u});
+  };
+  for (long k = 0; k < samples; ++k) {
+    const double t = static_cast<double>(k) * kDelta;
+    const Vec<1> u = kInput(t, sim.q(), sim.qdot());
+    m.log.t.push_back(t);
+    m.log.q[0].push_back(sim.q()[0]);
+    m.log.u[0].push_back(u[0]);
+    if (k + 1 == samples) break;
+    for (int i = 0; i < kTruthPointsPerSample; ++i) {
+      record(u[0]);
+      sim.advance(kDelta / kTruthPointsPerSample, u);
+    }
+  }
+  return m;
+}
+
+FrictionJoint<LuGreFriction> lugre_joint() {
+  // The LuGre joint: σ0 = 1e5, σ1 = 300 and the Stribeck levels above.
+  return {.inertia = 0.5,
+          .gravity = 0.0,
+          .offset = 0.0,
+          .joint_friction = {.bristle_stiffness = 1e5, .bristle_damping = 300.0, .steady_state = kStribeck}};
+}
+
+FrictionJoint<StribeckFriction> stribeck_joint() {
+  return {.inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = kStribeck};
+}
+
+/// The quantity f+ must bound, along the run: the largest |q̈ − f̂(q, q̇, u)| of the observer's
+/// model f̂ = (u − σ̂2 q̇) / Ĵ at the estimate, plus σ̂2 v_range / Ĵ for its velocity error
+/// |e2| <= v_range (condition (5)'s left side, maximal over |e2| <= v_range since f̂ is linear in e2).
+double true_bound(const std::vector<TruthPoint>& truth, const JointIdentification& id) {
+  const double j = id.parameter("inertia").value;
+  const double viscous = id.parameter("viscous").value;
+  double worst = 0.0;
+  for (const TruthPoint& p : truth) {
+    if (std::abs(p.qdot) > id.f_plus.velocity_range) continue;
+    worst = std::max(worst, std::abs(p.qddot - (p.u - viscous * p.qdot) / j));
+  }
+  return worst + viscous * id.f_plus.velocity_range / j;
+}
+
+/// The same at the resolution of the log: the true q̈ as the reference smoother sees it, the
+/// quadratic Savitzky–Golay acceleration of the noise-free positions over 2m+1 samples
+///   a_k = 2 Σ p2(i) q_{k+i} / (h² Σ p2(i)²),  p2(i) = i² − m(m+1)/3,
+/// against the model at the true velocity and the input held on either side of t_k.
+double resolved_bound(const MismatchLog& m, const JointIdentification& id, int half_width) {
+  const double j = id.parameter("inertia").value;
+  const double viscous = id.parameter("viscous").value;
+  const std::vector<double>& q = m.log.q[0];
+  const std::vector<double>& u = m.log.u[0];
+  const double mean_i2 = half_width * (half_width + 1) / 3.0;
+  double s2 = 0.0;
+  for (int i = -half_width; i <= half_width; ++i) s2 += (i * i - mean_i2) * (i * i - mean_i2);
+  double worst = 0.0;
+  for (std::size_t k = half_width; k + half_width < q.size(); ++k) {
+    const double v = m.truth[k * kTruthPointsPerSample].qdot;
+    if (std::abs(v) > id.f_plus.velocity_range) continue;
+    double a = 0.0;
+    for (int i = -half_width; i <= half_width; ++i) a += (i * i - mean_i2) * q[k + i];
+    a *= 2.0 / (kDelta * kDelta * s2);
+    worst = std::max(worst, std::abs(a - (0.5 * (u[k - 1] + u[k]) - viscous * v) / j));
+  }
+  return worst + viscous * id.f_plus.velocity_range / j;
+}
+
+struct Case {
+  const char* name;
+  const MismatchLog* log;
+  FrictionModel model;
+  /// The truth's friction leaves the fitted law (a Stribeck dip fitted as Coulomb): then the law's
+  /// own bound, without the residual margin, must fall short of the truth (the margin is needed).
+  bool law_misses_the_steady_state;
+  /// The truth's q̈ has no episode shorter than the reference window that the smoother cannot
+  /// resolve (LuGre's has: the bristle's σ1 ż overshoot at a reversal, about 3 ms).
+  bool resolvable_at_full_resolution;
+};
+
+// f+ must bound condition (5)'s left side along the run as the log resolves it (resolved_bound),
+// and not more than 1.5 times it (measured: 1.10 to 1.13; the margin adds 3 standard deviations
+// of the reference's noise, 0.03 rad/s² here, to a noisy maximum). LuGre's reversal overshoot (q̈ off the steady state
+// by up to 1.2 rad/s² for about 3 ms) moves the position by about 1e-6 rad, a hundredth of the sensor noise: no log of
+// this sensor shows it, so the full-resolution bound is asserted only where the truth has no such
+// episode, and its ratio is recorded for the others.
+TEST(ModelMismatch, FPlusBoundsTheTruthAsTheLogResolvesItInEverySeed) {
+  const MismatchLog lugre = simulate(lugre_joint());
+  const MismatchLog stribeck = simulate(stribeck_joint());
+  const Case cases[] = {{"lugre_as_coulomb_viscous", &lugre, FrictionModel::kCoulombViscous, true, false},
+                        {"stribeck_as_coulomb_viscous", &stribeck, FrictionModel::kCoulombViscous, true, true},
+                        {"lugre_as_stribeck", &lugre, FrictionModel::kStribeck, false, false}};
+  constexpr int kSeeds = 4;
+  constexpr double kLoosestRatio = 1.5;
+  for (const Case& c : cases) {
+    double lowest = 1e300, highest = 0.0, lowest_full = 1e300;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      MotionLog log = c.log->log;
+      // σ = 1e-4 rad and a 1e-4 rad quantum, as in friction_identification_test.cc.
+      add_position_noise(log, {.position_std = 1e-4,
+                               .quantization = 1e-4,
+                               .outlier_fraction = 0.0,
+                               .outlier_size = 0.0,
+                               .seed = static_cast<uint64_t>(seed)});
+      IdentificationOptions o;
+      o.model = c.model;
+      const JointIdentification id = identify(log, o).joints[0];
+      const FPlusBound& f = id.f_plus;
+      const double resolved = resolved_bound(*c.log, id, o.reference_half_width);
+      const double full = true_bound(c.log->truth, id);
+      EXPECT_GE(f.total, resolved) << c.name << ", seed " << seed;
+      EXPECT_LE(f.total, kLoosestRatio * resolved) << c.name << ", seed " << seed;
+      if (c.resolvable_at_full_resolution) {
+        EXPECT_GE(f.total, full) << c.name << ", seed " << seed;
+      }
+      if (c.law_misses_the_steady_state) {
+        EXPECT_LT(f.total - f.residual_margin, resolved) << c.name << ", seed " << seed << ": the law alone covers it";
+      }
+      lowest = std::min(lowest, f.total / resolved);
+      highest = std::max(highest, f.total / resolved);
+      lowest_full = std::min(lowest_full, f.total / full);
+    }
+    RecordProperty(c.name, "f+ / resolved true bound " + std::to_string(lowest) + " to " + std::to_string(highest) +
+                               ", f+ / full-resolution true bound >= " + std::to_string(lowest_full));
+  }
+}
+
+}  // namespace
+}  // namespace stobench
