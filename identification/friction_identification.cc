@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -31,6 +33,9 @@ constexpr double kStribeckVelocityStart = 0.1;
 constexpr double kMadToSigma = 1.4826;
 // f+'s residual margin adds this many standard deviations of the reference acceleration's noise.
 constexpr double kReferenceNoiseSigmas = 3.0;
+// The information matrix (scaled to unit columns) is singular when its smallest eigenvalue is
+// below this fraction of its largest: ceres::Covariance's own threshold (min_reciprocal_condition_number).
+constexpr double kMinReciprocalCondition = 1e-14;
 // A sample this many noise standard deviations from its neighbours' median is a spike (a Gaussian
 // sample is that far with probability 6e-7).
 constexpr double kSpikeSigmas = 5.0;
@@ -619,34 +624,37 @@ class JointFit {
       r = equation_residuals(sign_);
       factor = variance_factor(r, o_.loss, ee_scale_, free_parameters());
     }
-    ceres::Covariance::Options co;
-    co.num_threads = o_.threads;
-    ceres::Covariance cov(co);
-    const std::vector<std::pair<const double*, const double*>> blocks = {{theta_.data(), theta_.data()}};
-    if (!cov.Compute(blocks, &problem)) {
-      std::string at;
-      for (int i = 0; i < L::kSize; ++i) {
-        at += std::string(i ? ", " : "") +
-              (i < Law::kParameterCount ? Law::kParameterNames[i]
-               : i == L::kInertia       ? "inertia"
-               : i == L::kGravity       ? "gravity"
-                                        : "offset") +
-              " = " + describe_value(theta_[i]);
+    Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c = decltype(c)::Zero();
+    if (o_.simulation_error) {
+      // The segments' initial states are unknowns too: ceres::Covariance eliminates them.
+      ceres::Covariance::Options co;
+      co.num_threads = o_.threads;
+      ceres::Covariance cov(co);
+      const std::vector<std::pair<const double*, const double*>> blocks = {{theta_.data(), theta_.data()}};
+      if (!cov.Compute(blocks, &problem)) throw not_identifiable(information(problem));
+      cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
+    } else {
+      // θ is the only unknown: (JᵀJ)⁻¹ directly, through the columns scaled to unit norm.
+      // (ceres::Covariance tests the rank of the unscaled Jacobian, and refuses parameters of
+      // very different scales, such as a Stribeck velocity of 1e-3 beside forces of 1.)
+      const Information info = information(problem);
+      if (!(info.eigen.eigenvalues()[0] > kMinReciprocalCondition * info.eigen.eigenvalues().maxCoeff())) {
+        throw not_identifiable(info);
       }
-      throw std::runtime_error("identification: joint " + std::to_string(joint_) +
-                               ": the parameters are not identifiable from this log (singular covariance at " + at +
-                               "); excite the joint more, or fit fewer terms");
+      const Eigen::MatrixXd& v = info.eigen.eigenvectors();
+      const Eigen::MatrixXd inverse = v * info.eigen.eigenvalues().cwiseInverse().asDiagonal() * v.transpose();
+      for (std::size_t a = 0; a < info.free.size(); ++a) {
+        for (std::size_t b = 0; b < info.free.size(); ++b) {
+          c(info.free[a], info.free[b]) = info.scale[a] * inverse(a, b) * info.scale[b];
+        }
+      }
     }
-    Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c;
-    cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
     c *= factor;
 
-    const char* extra[] = {"inertia", "gravity", "offset"};
-    const bool fitted_extra[] = {o_.fit_inertia, o_.fit_gravity, o_.fit_offset};
     std::vector<int> fitted;
     for (int i = 0; i < L::kSize; ++i) {
-      const bool is_fitted = i < Law::kParameterCount || fitted_extra[i - Law::kParameterCount];
-      const std::string name = i < Law::kParameterCount ? Law::kParameterNames[i] : extra[i - Law::kParameterCount];
+      const bool is_fitted = is_free(i);
+      const std::string name = parameter_name(i);
       result_.parameters.push_back({name, theta_[i], is_fitted ? std::sqrt(std::max(0.0, c(i, i))) : 0.0, is_fitted});
       se_[i] = result_.parameters.back().standard_error;
       if (is_fitted) {
@@ -668,6 +676,87 @@ class JointFit {
         result_.correlation(a, b) = d > 0.0 ? c(fitted[a], fitted[b]) / d : (a == b ? 1.0 : 0.0);
       }
     }
+  }
+
+  static std::string parameter_name(int i) {
+    const char* extra[] = {"inertia", "gravity", "offset"};
+    return i < Law::kParameterCount ? Law::kParameterNames[i] : extra[i - Law::kParameterCount];
+  }
+
+  bool is_free(int i) const {
+    const bool free_extra[] = {o_.fit_inertia, o_.fit_gravity, o_.fit_offset};
+    return i < Law::kParameterCount || free_extra[i - Law::kParameterCount];
+  }
+
+  /// The information matrix JᵀJ of the free parameters (the segments' initial states held at the
+  /// solution), each column scaled to unit norm: scaled = D JᵀJ D, with its eigen decomposition.
+  struct Information {
+    std::vector<int> free;  ///< θ's index of each row
+    Eigen::VectorXd scale;  ///< D
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
+  };
+
+  Information information(ceres::Problem& problem) {
+    ceres::Problem::EvaluateOptions eo;
+    eo.parameter_blocks = {theta_.data()};
+    eo.apply_loss_function = false;
+    ceres::CRSMatrix jacobian;
+    problem.Evaluate(eo, nullptr, nullptr, nullptr, &jacobian);
+    Information info;
+    for (int i = 0; i < L::kSize; ++i) {
+      if (is_free(i)) info.free.push_back(i);
+    }
+    const int nf = static_cast<int>(info.free.size());
+    require(jacobian.num_cols == nf, "identification: the Jacobian has " + std::to_string(jacobian.num_cols) +
+                                         " columns for " + std::to_string(nf) + " free parameters");
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nf, nf);
+    for (int r = 0; r < jacobian.num_rows; ++r) {
+      for (int a = jacobian.rows[r]; a < jacobian.rows[r + 1]; ++a) {
+        for (int b = jacobian.rows[r]; b < jacobian.rows[r + 1]; ++b) {
+          m(jacobian.cols[a], jacobian.cols[b]) += jacobian.values[a] * jacobian.values[b];
+        }
+      }
+    }
+    // A parameter without any effect has a zero column: scale 1 keeps it as a zero eigenvalue.
+    info.scale = m.diagonal().cwiseSqrt();
+    for (int i = 0; i < nf; ++i) info.scale[i] = info.scale[i] > 0.0 ? 1.0 / info.scale[i] : 1.0;
+    info.eigen.compute(info.scale.asDiagonal() * m * info.scale.asDiagonal());
+    return info;
+  }
+
+  /// The refusal, with what the information matrix says: its condition number, its weakest
+  /// direction (the eigenvector of the smallest eigenvalue: the combination of parameters the log
+  /// does not determine), and the friction parameters that sit at their lower bound, where a fit
+  /// often loses one (a Stribeck velocity at its bound leaves Fs − Fc without effect).
+  std::runtime_error not_identifiable(const Information& info) const {
+    const Eigen::VectorXd& lambda = info.eigen.eigenvalues();  // ascending
+    const Eigen::VectorXd weakest = info.eigen.eigenvectors().col(0);
+    std::ostringstream out;
+    out << "identification: joint " << joint_
+        << ": the parameters are not identifiable from this log: its information matrix (columns scaled to unit "
+           "norm) has the condition number "
+        << (lambda[0] > 0.0 ? describe_value(lambda.maxCoeff() / lambda[0]) : std::string("infinity"))
+        << ", and the log does not determine the direction";
+    for (std::size_t i = 0; i < info.free.size(); ++i) {
+      if (std::abs(weakest[i]) < 0.1) continue;  // the components that make the direction
+      out << " " << (weakest[i] < 0.0 ? "-" : "+") << std::setprecision(2) << std::abs(weakest[i]) << " "
+          << parameter_name(info.free[i]);
+    }
+    std::string at_bound;
+    for (int i = 0; i < Law::kParameterCount; ++i) {
+      const double lower = Law::kParameterLowerBounds[i];
+      if (theta_[i] <= lower + 1e-6 * std::max(1.0, std::abs(lower))) {
+        at_bound += std::string(at_bound.empty() ? "" : ", ") + parameter_name(i) + " = " + describe_value(theta_[i]);
+      }
+    }
+    if (!at_bound.empty()) {
+      out << "; the fit ended at the lower bound of " << at_bound
+          << " (a start that leads there, or a term the log does not show): fit a law without that term, or "
+             "start elsewhere";
+    } else {
+      out << "; excite the joint more along that direction, or fit fewer terms";
+    }
+    return std::runtime_error(out.str());
   }
 
   // ---- f+ and gains -----------------------------------------------------------------------

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "estimators/gain_design.h"
 #include "estimators/super_twisting_observer.h"
 #include "identification/log_generator.h"
+#include "plants/coulomb_viscous_friction.h"
 #include "plants/friction_joint.h"
 #include "plants/nominal_model.h"
 #include "plants/pendulum.h"
@@ -213,6 +215,78 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
   EXPECT_GT(ratio, 0.05);
   EXPECT_LT(ratio, 0.2);
   EXPECT_LT(fine.worst_e2_late, 0.01 * fine.max_speed);
+}
+
+}  // namespace
+}  // namespace stobench
+
+namespace stobench {
+namespace {
+
+/// The message of the identification's refusal (empty if it did not refuse).
+std::string refusal(const MotionLog& log, const IdentificationOptions& o) {
+  try {
+    identify(log, o);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NotIdentifiable, TheInformationMatrixNamesTheDirectionTheLogDoesNotDetermine) {
+  // A joint that slides one way throughout (u = 1 ± 0.5 N m, v between about 1.3 and 6 rad/s):
+  // the Coulomb force Fc sign(v) = Fc and the offset c are the same column, so only Fc + c is
+  // determined; the weakest direction of the scaled information matrix is (Fc − c)/√2.
+  const FrictionJoint<CoulombViscousFriction> truth{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  const auto input = [](double t, const Vec<1>&, const Vec<1>&) {
+    return Vec<1>(1.0 + 0.5 * std::sin(std::numbers::pi * t));
+  };
+  Estimate<1> x0;
+  x0.qdot[0] = 3.0;
+  const GeneratedLog g = generate_log(truth, input, sampling(4.0), {}, x0);
+  IdentificationOptions o;
+  o.fit_offset = true;
+  const std::string message = refusal(g.log, o);
+  RecordProperty("message", message);
+  EXPECT_NE(message.find("not identifiable"), std::string::npos) << message;
+  EXPECT_NE(message.find("0.71 coulomb"), std::string::npos) << message;
+  EXPECT_NE(message.find("0.71 offset"), std::string::npos) << message;
+  EXPECT_EQ(message.find("inertia"), std::string::npos) << message;  // J is determined
+  EXPECT_NE(message.find("excite the joint more along that direction"), std::string::npos) << message;
+}
+
+TEST(NotIdentifiable, ALawTermTheLogDoesNotShowIsNamedAtItsBound) {
+  // A Stribeck law fitted to a Coulomb–viscous pendulum by the equation error: no dip, so
+  // Fs − Fc runs to its bound 0, where the Stribeck velocity has no effect (a zero column).
+  const GeneratedLog g = generate_log(Pendulum::paper(), kInput, sampling(4.0), {});
+  IdentificationOptions o = pendulum_options();
+  o.model = FrictionModel::kStribeck;
+  o.simulation_error = false;
+  const std::string message = refusal(g.log, o);
+  RecordProperty("message", message);
+  EXPECT_NE(message.find("condition number infinity"), std::string::npos) << message;
+  EXPECT_NE(message.find("1 stribeck_velocity"), std::string::npos) << message;
+  EXPECT_NE(message.find("the fit ended at the lower bound of static_minus_coulomb = 0"), std::string::npos) << message;
+}
+
+TEST(NotIdentifiable, AWellConditionedEquationErrorFitIsNotRefused) {
+  // The equation error alone on a noisy log (σ = 1e-4 rad, 1e-4 rad quanta, 1 % spikes of
+  // 0.02 rad, as in the published example): its information matrix, scaled to unit columns, has
+  // a condition number of about 20, but ceres::Covariance's rank test on the unscaled Jacobian
+  // (a Stribeck velocity near 1e-9 beside forces near 0.3) refused it as not identifiable.
+  MotionLog log = generate_log(stribeck_joint(), kInput, sampling(10.0), {}).log;
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.01, .outlier_size = 0.02, .seed = 1});
+  IdentificationOptions o;
+  o.model = FrictionModel::kStribeck;
+  o.simulation_error = false;
+  EXPECT_EQ(refusal(log, o), "");
+  const JointIdentification id = identify(log, o).joints[0];
+  for (const char* name : {"coulomb", "static_minus_coulomb", "stribeck_velocity", "viscous", "inertia"}) {
+    const double se = id.parameter(name).standard_error;
+    EXPECT_TRUE(std::isfinite(se) && se > 0.0) << name << ": " << se;
+  }
 }
 
 }  // namespace
