@@ -12,10 +12,10 @@
 
 #include "identification/friction_identification.h"
 #include "identification/log_generator.h"
-#include "plants/friction_joint.h"
-#include "plants/lugre_friction.h"
-#include "plants/stribeck_friction.h"
-#include "plants/truth_simulator.h"
+#include "stobench/plants/friction_joint.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/stribeck_friction.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 namespace {
