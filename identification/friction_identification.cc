@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -30,6 +32,14 @@ constexpr double kContinuityWeight = 1e3;
 constexpr double kStribeckVelocityStart = 0.1;
 // 1.4826 × MAD is the standard deviation for Gaussian residuals (Huber 1981, §5.1).
 constexpr double kMadToSigma = 1.4826;
+// f+'s residual margin adds this many standard deviations of the reference acceleration's noise.
+constexpr double kReferenceNoiseSigmas = 3.0;
+// The information matrix (scaled to unit columns) is singular when its smallest eigenvalue is
+// below this fraction of its largest: ceres::Covariance's own threshold (min_reciprocal_condition_number).
+constexpr double kMinReciprocalCondition = 1e-14;
+// A sample this many noise standard deviations from its neighbours' median is a spike (a Gaussian
+// sample is that far with probability 6e-7).
+constexpr double kSpikeSigmas = 5.0;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -58,16 +68,32 @@ ResidualStatistics statistics(const std::vector<double>& r) {
 /// samples k−m..k+m, written in the orthogonal basis 1, i, i² − m(m+1)/3, gives
 ///   v_k = Σ i y_{k+i} / (h Σ i²),   a_k = 2 Σ p2(i) y_{k+i} / (h² Σ p2(i)²).
 /// Valid for k in [m, n − m); the ends are left NaN.
+struct SavitzkyGolaySums {
+  double mean_i2;  ///< m(m+1)/3
+  double s1;       ///< Σ i²
+  double s2;       ///< Σ p2(i)²
+};
+
+SavitzkyGolaySums savitzky_golay_sums(int m) {
+  SavitzkyGolaySums s{m * (m + 1) / 3.0, 0.0, 0.0};
+  for (int i = -m; i <= m; ++i) {
+    s.s1 += i * i;
+    s.s2 += (i * i - s.mean_i2) * (i * i - s.mean_i2);
+  }
+  return s;
+}
+
+/// The standard deviation of the smoother's a_k for white position noise of standard deviation
+/// sigma: a_k = 2 Σ p2(i) y_{k+i} / (h² Σ p2(i)²) has variance 4 σ² / (h⁴ Σ p2(i)²).
+double savitzky_golay_acceleration_noise(double sigma, double h, int m) {
+  return 2.0 * sigma / (h * h * std::sqrt(savitzky_golay_sums(m).s2));
+}
+
 void savitzky_golay(const std::vector<double>& y, double h, int m, std::vector<double>& v, std::vector<double>& a) {
   const long n = static_cast<long>(y.size());
   v.assign(n, kNaN);
   a.assign(n, kNaN);
-  const double mean_i2 = m * (m + 1) / 3.0;
-  double s1 = 0.0, s2 = 0.0;
-  for (int i = -m; i <= m; ++i) {
-    s1 += i * i;
-    s2 += (i * i - mean_i2) * (i * i - mean_i2);
-  }
+  const auto [mean_i2, s1, s2] = savitzky_golay_sums(m);
   for (long k = m; k < n - m; ++k) {
     double num1 = 0.0, num2 = 0.0;
     for (int i = -m; i <= m; ++i) {
@@ -91,6 +117,39 @@ std::vector<double> hampel_filter(const std::vector<double>& y, int m) {
     deviation.resize(window.size());
     for (std::size_t i = 0; i < window.size(); ++i) deviation[i] = std::abs(window[i] - med);
     if (std::abs(y[k] - med) > 3.0 * kMadToSigma * median(deviation)) out[k] = med;
+  }
+  return out;
+}
+
+/// The standard deviation of white noise on y, from its second differences: y_{k+1} − 2 y_k +
+/// y_{k−1} has variance 6 σ² (the motion adds h² q̈, far below the noise of a sampled encoder),
+/// estimated robustly (1.4826 × the median absolute difference).
+double position_noise(const std::vector<double>& y) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k + 1 < y.size(); ++k) d.push_back(std::abs(y[k + 1] - 2.0 * y[k] + y[k - 1]));
+  return kMadToSigma * median(d) / std::sqrt(6.0);
+}
+
+/// Spikes removed for the reference smoother: a sample further than kSpikeSigmas σ (the position
+/// noise) from the median of its 5 neighbours is a spike, replaced by the straight line between
+/// the nearest samples that are not. A median of 5 follows a monotone motion exactly and ignores
+/// up to 2 spikes (the Hampel identifier's threshold, its window's MAD, grows with the motion
+/// across the window, about 0.007 rad at 1.4 rad/s over 21 ms, so it keeps a moving joint's
+/// spikes); the median itself is one sample's motion off, so it only detects. One 0.02 rad spike
+/// left in would move the reference smoother's a_k by 6 rad/s².
+std::vector<double> remove_spikes(const std::vector<double>& y, double sigma) {
+  const long n = static_cast<long>(y.size());
+  std::vector<bool> spike(n, false);
+  for (long k = 2; k + 2 < n; ++k) {
+    spike[k] = std::abs(y[k] - median({y[k - 2], y[k - 1], y[k], y[k + 1], y[k + 2]})) > kSpikeSigmas * sigma;
+  }
+  std::vector<double> out = y;
+  for (long k = 0; k < n; ++k) {
+    if (!spike[k]) continue;
+    long before = k, after = k;
+    while (before > 0 && spike[before]) --before;
+    while (after + 1 < n && spike[after]) ++after;
+    out[k] = y[before] + (y[after] - y[before]) * static_cast<double>(k - before) / static_cast<double>(after - before);
   }
   return out;
 }
@@ -282,10 +341,13 @@ class JointFit {
   JointFit(const MotionLog& log, int joint, const IdentificationOptions& o)
       : log_(log), joint_(joint), o_(o), law_(make_law<Law>(o)), y_(log.q[joint]), u_(log.u[joint]) {
     result_.joint = joint;
-    savitzky_golay(o.loss == RobustLoss::kNone ? y_ : hampel_filter(y_, o.smoother_half_width), log.step,
-                   o.smoother_half_width, v_, a_);
+    const std::vector<double> smoothed = o.loss == RobustLoss::kNone ? y_ : hampel_filter(y_, o.smoother_half_width);
+    savitzky_golay(smoothed, log.step, o.smoother_half_width, v_, a_);
+    position_noise_ = position_noise(y_);
+    savitzky_golay(o.loss == RobustLoss::kNone ? y_ : remove_spikes(y_, position_noise_), log.step,
+                   o.reference_half_width, reference_v_, reference_a_);
     if (!log.qdot.empty()) {
-      for (long k = 0; k < log.samples(); ++k) v_[k] = log.qdot[joint][k];
+      for (long k = 0; k < log.samples(); ++k) v_[k] = reference_v_[k] = log.qdot[joint][k];
     }
     for (long k = o.smoother_half_width; k < log.samples() - o.smoother_half_width; ++k) {
       v_max_ = std::max(v_max_, std::abs(v_[k]));
@@ -563,34 +625,37 @@ class JointFit {
       r = equation_residuals(sign_);
       factor = variance_factor(r, o_.loss, ee_scale_, free_parameters());
     }
-    ceres::Covariance::Options co;
-    co.num_threads = o_.threads;
-    ceres::Covariance cov(co);
-    const std::vector<std::pair<const double*, const double*>> blocks = {{theta_.data(), theta_.data()}};
-    if (!cov.Compute(blocks, &problem)) {
-      std::string at;
-      for (int i = 0; i < L::kSize; ++i) {
-        at += std::string(i ? ", " : "") +
-              (i < Law::kParameterCount ? Law::kParameterNames[i]
-               : i == L::kInertia       ? "inertia"
-               : i == L::kGravity       ? "gravity"
-                                        : "offset") +
-              " = " + describe_value(theta_[i]);
+    Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c = decltype(c)::Zero();
+    if (o_.simulation_error) {
+      // The segments' initial states are unknowns too: ceres::Covariance eliminates them.
+      ceres::Covariance::Options co;
+      co.num_threads = o_.threads;
+      ceres::Covariance cov(co);
+      const std::vector<std::pair<const double*, const double*>> blocks = {{theta_.data(), theta_.data()}};
+      if (!cov.Compute(blocks, &problem)) throw not_identifiable(information(problem));
+      cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
+    } else {
+      // θ is the only unknown: (JᵀJ)⁻¹ directly, through the columns scaled to unit norm.
+      // (ceres::Covariance tests the rank of the unscaled Jacobian, and refuses parameters of
+      // very different scales, such as a Stribeck velocity of 1e-3 beside forces of 1.)
+      const Information info = information(problem);
+      if (!(info.eigen.eigenvalues()[0] > kMinReciprocalCondition * info.eigen.eigenvalues().maxCoeff())) {
+        throw not_identifiable(info);
       }
-      throw std::runtime_error("identification: joint " + std::to_string(joint_) +
-                               ": the parameters are not identifiable from this log (singular covariance at " + at +
-                               "); excite the joint more, or fit fewer terms");
+      const Eigen::MatrixXd& v = info.eigen.eigenvectors();
+      const Eigen::MatrixXd inverse = v * info.eigen.eigenvalues().cwiseInverse().asDiagonal() * v.transpose();
+      for (std::size_t a = 0; a < info.free.size(); ++a) {
+        for (std::size_t b = 0; b < info.free.size(); ++b) {
+          c(info.free[a], info.free[b]) = info.scale[a] * inverse(a, b) * info.scale[b];
+        }
+      }
     }
-    Eigen::Matrix<double, L::kSize, L::kSize, Eigen::RowMajor> c;
-    cov.GetCovarianceBlock(theta_.data(), theta_.data(), c.data());
     c *= factor;
 
-    const char* extra[] = {"inertia", "gravity", "offset"};
-    const bool fitted_extra[] = {o_.fit_inertia, o_.fit_gravity, o_.fit_offset};
     std::vector<int> fitted;
     for (int i = 0; i < L::kSize; ++i) {
-      const bool is_fitted = i < Law::kParameterCount || fitted_extra[i - Law::kParameterCount];
-      const std::string name = i < Law::kParameterCount ? Law::kParameterNames[i] : extra[i - Law::kParameterCount];
+      const bool is_fitted = is_free(i);
+      const std::string name = parameter_name(i);
       result_.parameters.push_back({name, theta_[i], is_fitted ? std::sqrt(std::max(0.0, c(i, i))) : 0.0, is_fitted});
       se_[i] = result_.parameters.back().standard_error;
       if (is_fitted) {
@@ -614,11 +679,92 @@ class JointFit {
     }
   }
 
+  static std::string parameter_name(int i) {
+    const char* extra[] = {"inertia", "gravity", "offset"};
+    return i < Law::kParameterCount ? Law::kParameterNames[i] : extra[i - Law::kParameterCount];
+  }
+
+  bool is_free(int i) const {
+    const bool free_extra[] = {o_.fit_inertia, o_.fit_gravity, o_.fit_offset};
+    return i < Law::kParameterCount || free_extra[i - Law::kParameterCount];
+  }
+
+  /// The information matrix JᵀJ of the free parameters (the segments' initial states held at the
+  /// solution), each column scaled to unit norm: scaled = D JᵀJ D, with its eigen decomposition.
+  struct Information {
+    std::vector<int> free;  ///< θ's index of each row
+    Eigen::VectorXd scale;  ///< D
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
+  };
+
+  Information information(ceres::Problem& problem) {
+    ceres::Problem::EvaluateOptions eo;
+    eo.parameter_blocks = {theta_.data()};
+    eo.apply_loss_function = false;
+    ceres::CRSMatrix jacobian;
+    problem.Evaluate(eo, nullptr, nullptr, nullptr, &jacobian);
+    Information info;
+    for (int i = 0; i < L::kSize; ++i) {
+      if (is_free(i)) info.free.push_back(i);
+    }
+    const int nf = static_cast<int>(info.free.size());
+    require(jacobian.num_cols == nf, "identification: the Jacobian has " + std::to_string(jacobian.num_cols) +
+                                         " columns for " + std::to_string(nf) + " free parameters");
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nf, nf);
+    for (int r = 0; r < jacobian.num_rows; ++r) {
+      for (int a = jacobian.rows[r]; a < jacobian.rows[r + 1]; ++a) {
+        for (int b = jacobian.rows[r]; b < jacobian.rows[r + 1]; ++b) {
+          m(jacobian.cols[a], jacobian.cols[b]) += jacobian.values[a] * jacobian.values[b];
+        }
+      }
+    }
+    // A parameter without any effect has a zero column: scale 1 keeps it as a zero eigenvalue.
+    info.scale = m.diagonal().cwiseSqrt();
+    for (int i = 0; i < nf; ++i) info.scale[i] = info.scale[i] > 0.0 ? 1.0 / info.scale[i] : 1.0;
+    info.eigen.compute(info.scale.asDiagonal() * m * info.scale.asDiagonal());
+    return info;
+  }
+
+  /// The refusal, with what the information matrix says: its condition number, its weakest
+  /// direction (the eigenvector of the smallest eigenvalue: the combination of parameters the log
+  /// does not determine), and the friction parameters that sit at their lower bound, where a fit
+  /// often loses one (a Stribeck velocity at its bound leaves Fs − Fc without effect).
+  std::runtime_error not_identifiable(const Information& info) const {
+    const Eigen::VectorXd& lambda = info.eigen.eigenvalues();  // ascending
+    const Eigen::VectorXd weakest = info.eigen.eigenvectors().col(0);
+    std::ostringstream out;
+    out << "identification: joint " << joint_
+        << ": the parameters are not identifiable from this log: its information matrix (columns scaled to unit "
+           "norm) has the condition number "
+        << (lambda[0] > 0.0 ? describe_value(lambda.maxCoeff() / lambda[0]) : std::string("infinity"))
+        << ", and the log does not determine the direction";
+    for (std::size_t i = 0; i < info.free.size(); ++i) {
+      if (std::abs(weakest[i]) < 0.1) continue;  // the components that make the direction
+      out << " " << (weakest[i] < 0.0 ? "-" : "+") << std::setprecision(2) << std::abs(weakest[i]) << " "
+          << parameter_name(info.free[i]);
+    }
+    std::string at_bound;
+    for (int i = 0; i < Law::kParameterCount; ++i) {
+      const double lower = Law::kParameterLowerBounds[i];
+      if (theta_[i] <= lower + 1e-6 * std::max(1.0, std::abs(lower))) {
+        at_bound += std::string(at_bound.empty() ? "" : ", ") + parameter_name(i) + " = " + describe_value(theta_[i]);
+      }
+    }
+    if (!at_bound.empty()) {
+      out << "; the fit ended at the lower bound of " << at_bound
+          << " (a start that leads there, or a term the log does not show): fit a law without that term, or "
+             "start elsewhere";
+    } else {
+      out << "; excite the joint more along that direction, or fit fewer terms";
+    }
+    return std::runtime_error(out.str());
+  }
+
   // ---- f+ and gains -----------------------------------------------------------------------
 
   /// The terms of f+ with every uncertain parameter moved k standard errors towards a larger
   /// bound: friction up, J down.
-  FPlusBound f_plus_at(double k, double range, double a_max) const {
+  FPlusBound f_plus_at(double k, double range, double a_max, double residual_margin) const {
     std::array<double, L::kSize> up = theta_;
     for (int i = 0; i < Law::kParameterCount; ++i) up[i] += k * se_[i];
     const Law friction = law_.with_parameters(up.data());
@@ -635,8 +781,34 @@ class JointFit {
     f.velocity_mismatch = o_.nominal_viscous ? friction.viscous * range / j_low : 0.0;
     // The observer's G, c and J are off by up to k σ: |ΔG| + |Δc| over J, and |ΔJ| |q̈| / J.
     f.nominal_uncertainty = k * (se_[L::kGravity] + se_[L::kOffset] + se_[L::kInertia] * a_max) / j_low;
-    f.total = f.unknown_friction + f.velocity_mismatch + f.nominal_uncertainty;
+    f.residual_margin = residual_margin;
+    f.total = f.unknown_friction + f.residual_margin + f.velocity_mismatch + f.nominal_uncertainty;
     return f;
+  }
+
+  /// The observer's model error along the log, ξ̂_k = a_k − f̂(y_k, v_k, (u_{k−1} + u_k)/2), with
+  /// the reference smoother's a_k and v_k and the observer's model f̂ = (u − σ2 v − G sin y − c) / J
+  /// at the estimate (σ2 v only when nominal_viscous): the largest |ξ̂_k| with |v_k| <= range.
+  /// Unlike the fitted law's bound it sees what the law cannot represent (a Stribeck dip fitted
+  /// as Coulomb, a disturbance), as far as the smoother resolves it.
+  double observed_unknown(double range) const {
+    using std::sin;
+    const long m = o_.reference_half_width, n = log_.samples();
+    require(n > 2 * m + 1, "identification: the log has " + std::to_string(n) +
+                               " samples, too few for the reference smoother's window of " + std::to_string(2 * m + 1) +
+                               "; lower reference_half_width");
+    const Law estimate = law_.with_parameters(theta_.data());
+    const double viscous = o_.nominal_viscous ? estimate.viscous : 0.0;
+    double worst = 0.0;
+    for (long k = std::max(m, 1L); k < n - m; ++k) {
+      const double v = reference_v_[k];
+      if (std::abs(v) > range) continue;
+      const double model =
+          (0.5 * (u_[k - 1] + u_[k]) - viscous * v - theta_[L::kGravity] * sin(y_[k]) - theta_[L::kOffset]) /
+          theta_[L::kInertia];
+      worst = std::max(worst, std::abs(reference_a_[k] - model));
+    }
+    return worst;
   }
 
   /// The largest |q̈| along the log by the identified model, |u − P(v) − G sin y − c| / J with
@@ -660,8 +832,17 @@ class JointFit {
     double a_max = 0.0;
     for (long k = m; k < n - m; ++k) a_max = std::max(a_max, std::abs(a_[k]));
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;
-    result_.f_plus = f_plus_at(o_.k_sigma, range, a_max);
-    result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max).total;
+    // The model error the fitted law does not cover: what the log shows beyond the law's bound
+    // at the estimate, with 3 standard deviations of the reference's noise on top (the observed
+    // maximum is one noisy sample; a peak the noise lowered is still covered with 99.9 %).
+    const double observed = observed_unknown(range);
+    const double noise = savitzky_golay_acceleration_noise(position_noise_, log_.step, o_.reference_half_width);
+    const double law_bound = f_plus_at(0.0, range, a_max, 0.0).unknown_friction;
+    const double margin = std::max(0.0, observed + kReferenceNoiseSigmas * noise - law_bound);
+    result_.f_plus = f_plus_at(o_.k_sigma, range, a_max, margin);
+    result_.f_plus.at_estimate = f_plus_at(0.0, range, a_max, margin).total;
+    result_.f_plus.observed_unknown = observed;
+    result_.f_plus.reference_noise = noise;
     result_.f_plus.acceleration_bound = model_acceleration_bound();
     const double fp = result_.f_plus.total;
     const SuperTwistingGains c5 = design_gains_condition5(fp, o_.q, o_.lambda_safety);
@@ -687,6 +868,8 @@ class JointFit {
   const std::vector<double>& y_;
   const std::vector<double>& u_;
   std::vector<double> v_, a_;
+  std::vector<double> reference_v_, reference_a_;  ///< of the reference smoother (f+'s observed term)
+  double position_noise_ = 0.0;                    ///< the standard deviation of y's noise
   double v_max_ = 0.0;
   SignFunction sign_{};
   double ee_scale_ = 0.0, sim_scale_ = 0.0;
@@ -720,6 +903,8 @@ void IdentificationOptions::validate() const {
   require_positive(inertia, "identify.inertia");
   require(smoother_half_width >= 2,
           "identify.smoother_half_width must be >= 2, got " + std::to_string(smoother_half_width));
+  require(reference_half_width >= 2,
+          "identify.reference_half_width must be >= 2, got " + std::to_string(reference_half_width));
   require(annealing_steps >= 1, "identify.annealing_steps must be >= 1, got " + std::to_string(annealing_steps));
   require(segment_length >= 2, "identify.segment_length must be >= 2, got " + std::to_string(segment_length));
   require(substeps >= 1, "identify.substeps must be >= 1, got " + std::to_string(substeps));
@@ -744,6 +929,7 @@ nlohmann::json IdentificationOptions::describe() const {
           {"fit_gravity", fit_gravity},
           {"fit_offset", fit_offset},
           {"smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", smoother_half_width}}},
+          {"reference_smoother", {{"kind", "savitzky_golay_quadratic"}, {"half_width", reference_half_width}}},
           {"sign_annealing",
            {{"kind", "tanh"}, {"steps", annealing_steps}, {"widths", "max|v| * 10^(-1.5 - s/2), s = 0..steps-1"}}},
           {"simulation_error", simulation_error},
@@ -832,6 +1018,9 @@ nlohmann::json to_json(const Identification& id) {
            {"k_sigma", id.options.k_sigma},
            {"velocity_range", j.f_plus.velocity_range},
            {"unknown_friction", j.f_plus.unknown_friction},
+           {"observed_unknown", j.f_plus.observed_unknown},
+           {"reference_noise", j.f_plus.reference_noise},
+           {"residual_margin", j.f_plus.residual_margin},
            {"velocity_mismatch", j.f_plus.velocity_mismatch},
            {"nominal_uncertainty", j.f_plus.nominal_uncertainty},
            {"at_estimate", j.f_plus.at_estimate},
