@@ -32,6 +32,9 @@ void add_discretization_commands(CLI::App& app);
 /// identify, simulate-log: friction identification from a log, and simulated logs.
 void add_identify_commands(CLI::App& app);
 
+/// estimate: estimators run on a recorded log, with traces and metrics against a reference velocity.
+void add_estimate_commands(CLI::App& app);
+
 /// stick-slip: one run of the stick-slip rig (plants/stick_slip_rig.h), for its figure.
 void add_plant_commands(CLI::App& app);
 

@@ -13,30 +13,6 @@
 namespace stobench {
 namespace {
 
-/// What the file gives for one joint.
-struct IdentifiedJoint {
-  double coulomb = 0.0;
-  double viscous = 0.0;
-  double inertia = 0.0;
-  bool inertia_fitted = false;
-  double f_plus = 0.0;
-  double velocity_range = 0.0;
-  double acceleration_bound = 0.0;
-  struct Gains {
-    double alpha = 0.0, lambda = 0.0, margin = 0.0;
-    bool satisfied = false;
-  };
-  std::optional<Gains> condition5, levant;
-};
-
-struct IdentifiedModel {
-  std::string source;  ///< "FILE: $"
-  bool nominal_viscous = true;
-  double k_sigma = 0.0;
-  double q = 0.0;
-  std::vector<IdentifiedJoint> joints;
-};
-
 double non_negative(JsonObjectReader& r, const std::string& key) {
   const double v = r.number(key);
   if (v < 0.0) throw JsonInputError(r.child_path(key), "expected a number >= 0, got " + describe_value(v));
@@ -57,6 +33,14 @@ IdentifiedJoint read_joint(const nlohmann::json& j, const std::string& path) {
   out.coulomb = parameter(parameters, "coulomb").first;
   out.viscous = parameter(parameters, "viscous").first;
   std::tie(out.inertia, out.inertia_fitted) = parameter(parameters, "inertia");
+  if (parameters.has("offset")) out.offset = parameters.object("offset").number("value");
+  if (r.has("residuals")) {
+    JsonObjectReader residuals = r.object("residuals");
+    if (residuals.has("position_rad")) {
+      JsonObjectReader position = residuals.object("position_rad");
+      out.position_noise = non_negative(position, "robust_sigma");
+    }
+  }
   JsonObjectReader f = r.object("f_plus");
   out.f_plus = f.positive_number("value");
   out.velocity_range = non_negative(f, "velocity_range");
@@ -73,29 +57,6 @@ IdentifiedJoint read_joint(const nlohmann::json& j, const std::string& path) {
     (rule == "condition5" ? out.condition5 : out.levant) = values;
   }
   return out;
-}
-
-IdentifiedModel read_identification(const nlohmann::json& doc, const std::string& file) {
-  IdentifiedModel m;
-  m.source = file + ": $";
-  JsonObjectReader top(doc, m.source);
-  const std::string schema = top.string("schema");
-  if (schema != kIdentificationSchema) {
-    throw JsonInputError(top.child_path("schema"), "expected \"" + std::string(kIdentificationSchema) + "\", got \"" +
-                                                       schema + "\" (an identification file of `stobench identify`)");
-  }
-  JsonObjectReader results = top.object("results");
-  JsonObjectReader options = results.object("options");
-  m.nominal_viscous = options.boolean("nominal_viscous", true);
-  m.k_sigma = non_negative(options, "k_sigma");
-  m.q = options.positive_number("q");
-  const nlohmann::json& joints = results.required("joints");
-  const std::string joints_path = results.child_path("joints");
-  if (!joints.is_array() || joints.empty()) throw JsonInputError(joints_path, "expected a non-empty array of joints");
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    m.joints.push_back(read_joint(joints[j], joints_path + "[" + std::to_string(j) + "]"));
-  }
-  return m;
 }
 
 /// value(j) of every joint j: a number for one joint, an array for several (the estimators and
@@ -175,6 +136,29 @@ nlohmann::json apply_to_differentiator(nlohmann::json& estimator, const Identifi
 }
 
 }  // namespace
+
+IdentifiedModel read_identification(const nlohmann::json& doc, const std::string& file) {
+  IdentifiedModel m;
+  m.source = file + ": $";
+  JsonObjectReader top(doc, m.source);
+  const std::string schema = top.string("schema");
+  if (schema != kIdentificationSchema) {
+    throw JsonInputError(top.child_path("schema"), "expected \"" + std::string(kIdentificationSchema) + "\", got \"" +
+                                                       schema + "\" (an identification file of `stobench identify`)");
+  }
+  JsonObjectReader results = top.object("results");
+  JsonObjectReader options = results.object("options");
+  m.nominal_viscous = options.boolean("nominal_viscous", true);
+  m.k_sigma = non_negative(options, "k_sigma");
+  m.q = options.positive_number("q");
+  const nlohmann::json& joints = results.required("joints");
+  const std::string joints_path = results.child_path("joints");
+  if (!joints.is_array() || joints.empty()) throw JsonInputError(joints_path, "expected a non-empty array of joints");
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    m.joints.push_back(read_joint(joints[j], joints_path + "[" + std::to_string(j) + "]"));
+  }
+  return m;
+}
 
 IdentificationUse parse_identification_use(const std::string& text) {
   IdentificationUse use;

@@ -20,11 +20,45 @@
 // its gains came from.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace stobench {
 
 inline constexpr const char* kIdentificationSchema = "stobench/identification/v1";
+
+/// What an identification file gives for one joint.
+struct IdentifiedJoint {
+  double coulomb = 0.0;
+  double viscous = 0.0;
+  double inertia = 0.0;
+  bool inertia_fitted = false;
+  double offset = 0.0;  ///< the constant force c of `identify --offset` (0 without it)
+  /// The robust σ of the position residuals of the fit: the log's measurement noise as the fit saw it
+  /// (0 when the file does not say).
+  double position_noise = 0.0;
+  double f_plus = 0.0;
+  double velocity_range = 0.0;
+  double acceleration_bound = 0.0;
+  struct Gains {
+    double alpha = 0.0, lambda = 0.0, margin = 0.0;
+    bool satisfied = false;
+  };
+  std::optional<Gains> condition5, levant;
+};
+
+struct IdentifiedModel {
+  std::string source;  ///< "FILE: $"
+  bool nominal_viscous = true;
+  double k_sigma = 0.0;
+  double q = 0.0;
+  std::vector<IdentifiedJoint> joints;
+};
+
+/// An identification file read and checked (schema, every value used); errors are JsonInputErrors
+/// naming file and the JSON path.
+IdentifiedModel read_identification(const nlohmann::json& identification, const std::string& file);
 
 /// One --identification FILE[=LABEL[:RULE]].
 struct IdentificationUse {

@@ -51,10 +51,12 @@ double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimat
   return tv_estimate / tv_truth;
 }
 
+}  // namespace
+
 template <int N>
-EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
-                          const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
-                          double elapsed_ns, CellWorkspace& workspace) {
+EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
+                                    const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
+                                    double elapsed_ns, CellWorkspace& workspace) {
   const std::size_t n = samples.size();
   if (estimate_diverged(truth, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
   std::vector<double>& t = workspace.t;
@@ -86,6 +88,15 @@ EstimatorOutcome evaluate(const EstimatorSpec& spec, const CaseSpec& c, const st
   return out;
 }
 
+template EstimatorOutcome evaluate_estimates<1>(const EstimatorSpec&, const CaseSpec&, const std::vector<Sample<1>>&,
+                                                const std::vector<Estimate<1>>&, const std::vector<Estimate<1>>&,
+                                                double, CellWorkspace&);
+template EstimatorOutcome evaluate_estimates<2>(const EstimatorSpec&, const CaseSpec&, const std::vector<Sample<2>>&,
+                                                const std::vector<Estimate<2>>&, const std::vector<Estimate<2>>&,
+                                                double, CellWorkspace&);
+
+namespace {
+
 /// A worker's buffers for plants of N coordinates (CellWorkspace::buffers).
 template <int N>
 struct TypedBuffers {
@@ -99,13 +110,6 @@ struct TrueStateRun {
   const std::vector<Sample<N>>* samples;
   const std::vector<Estimate<N>>* truth;
 };
-
-template <int N>
-Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) {
-  Estimate<N> x;
-  if (spec.initial_estimate == "measured") x.q = first.y;
-  return x;
-}
 
 /// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
 /// estimators' model only, not on the plant, so the plants of one model family
@@ -124,7 +128,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         const auto start = Clock::now();
         for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-        EstimatorOutcome out = evaluate<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
+        EstimatorOutcome out = evaluate_estimates<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
         out.rejected_measurements = e.rejected_measurements();
         return out;
       },
@@ -183,7 +187,8 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
               const auto start = Clock::now();
               SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-              EstimatorOutcome out = evaluate<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
+              EstimatorOutcome out =
+                  evaluate_estimates<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
               out.rejected_measurements = e.rejected_measurements();
               return out;
             },

@@ -1,0 +1,273 @@
+#include "bench/identification/log_estimation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+#include "bench/registry/estimator_set.h"
+#include "bench/registry/plant_registry.h"
+#include "estimators/parameter_checks.h"
+#include "estimators/sign.h"
+#include "identification/zero_phase_filter.h"
+#include "plants/nominal_model.h"
+
+namespace stobench {
+namespace {
+
+/// The window [t0, t1] as sample indices [begin, end).
+std::pair<std::size_t, std::size_t> window_indices(const std::vector<double>& t, const ReferenceMetrics& m) {
+  const auto begin = std::lower_bound(t.begin(), t.end(), m.window_start) - t.begin();
+  const auto end = std::upper_bound(t.begin(), t.end(), m.window_end) - t.begin();
+  return {static_cast<std::size_t>(begin), static_cast<std::size_t>(end)};
+}
+
+/// The shift s in [−max_shift, max_shift] samples that maximizes Σ_k (x_k − x̄)(r_{k−s} − r̄) over [begin, end).
+long best_lag(const std::vector<double>& x, const std::vector<double>& r, std::size_t begin, std::size_t end,
+              long max_shift) {
+  const auto mean = [&](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (std::size_t k = begin; k < end; ++k) sum += v[k];
+    return sum / static_cast<double>(end - begin);
+  };
+  const double x_mean = mean(x), r_mean = mean(r);
+  long best = 0;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (long s = -max_shift; s <= max_shift; ++s) {
+    double sum = 0.0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const long i = static_cast<long>(k) - s;
+      if (i < static_cast<long>(begin) || i >= static_cast<long>(end)) continue;
+      sum += (x[k] - x_mean) * (r[static_cast<std::size_t>(i)] - r_mean);
+    }
+    if (sum > best_value) {
+      best_value = sum;
+      best = s;
+    }
+  }
+  return best;
+}
+
+ReferenceMetrics reference_metrics(const std::vector<double>& t, const std::vector<std::vector<double>>& reference,
+                                   const std::vector<std::vector<double>>& estimate, const LogEstimationOptions& o,
+                                   double step) {
+  ReferenceMetrics m;
+  m.window_start = o.window ? o.window->first : t.front() + 0.1 * (t.back() - t.front());
+  m.window_end = o.window ? o.window->second : t.back();
+  const auto [begin, end] = window_indices(t, m);
+  require(end > begin + 1, "estimate: the window [" + describe_value(m.window_start) + ", " +
+                               describe_value(m.window_end) + "] s holds fewer than 2 samples of the log");
+  double sum_squares = 0.0;
+  for (std::size_t k = begin; k < end; ++k) {
+    double e = 0.0;
+    for (std::size_t j = 0; j < reference.size(); ++j) e = std::max(e, std::abs(reference[j][k] - estimate[j][k]));
+    sum_squares += e * e;
+    m.max = std::max(m.max, e);
+  }
+  m.rms = std::sqrt(sum_squares / static_cast<double>(end - begin));
+  const long max_shift = std::min(static_cast<long>(std::lround(o.max_lag / step)), static_cast<long>(end - begin) / 2);
+  for (std::size_t j = 0; j < reference.size(); ++j) {
+    const double lag = static_cast<double>(best_lag(estimate[j], reference[j], begin, end, max_shift)) * step;
+    if (j == 0 || std::abs(lag) > std::abs(m.lag)) m.lag = lag;
+    const std::vector<double> r(reference[j].begin() + static_cast<long>(begin),
+                                reference[j].begin() + static_cast<long>(end));
+    const std::vector<double> x(estimate[j].begin() + static_cast<long>(begin),
+                                estimate[j].begin() + static_cast<long>(end));
+    m.chattering += total_variation_ratio(r, x, 0) / static_cast<double>(reference.size());
+  }
+  return m;
+}
+
+/// Every named estimator of the case stepped over the samples, its model built for the plant (models[i] for
+/// specs[i]); templated on the model only, as the cell runner.
+template <NominalModel Model>
+std::vector<LogEstimatorRun> run_estimators(const CaseSpec& c, const std::vector<const EstimatorSpec*>& specs,
+                                            const std::vector<Model>& models, const MotionLog& log,
+                                            const std::vector<std::vector<double>>* reference,
+                                            const LogEstimationOptions& o) {
+  constexpr int N = Model::kDim;
+  using Clock = std::chrono::steady_clock;
+  const std::size_t n = log.t.size();
+  std::vector<Sample<N>> samples(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    samples[k].t = log.t[k];
+    for (int j = 0; j < N; ++j) {
+      samples[k].y[j] = log.q[j][k];
+      samples[k].u[j] = log.u[j][k] - (o.input_offset.empty() ? 0.0 : o.input_offset[j]);
+    }
+  }
+  // Run's truth, as far as a log knows it: the measured position and the reference velocity.
+  std::vector<Estimate<N>> truth;
+  if (reference) {
+    truth.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (int j = 0; j < N; ++j) {
+        truth[k].q[j] = log.q[j][k];
+        truth[k].qdot[j] = (*reference)[j][k];
+      }
+    }
+  }
+  std::vector<LogEstimatorRun> runs;
+  CellWorkspace workspace;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const EstimatorSpec& spec = *specs[i];
+    AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, models[i], c.sampling.delta, spec.path);
+    LogEstimatorRun run;
+    run.label = spec.label;
+    run.name = spec.name;
+    run.params = estimator_params(estimator);
+    std::vector<Estimate<N>> estimates(n);
+    std::vector<Vec<N>> unknown;
+    try {
+      std::visit(
+          [&](auto& e) {
+            using E = std::decay_t<decltype(e)>;
+            constexpr bool kInjection = std::is_same_v<E, SuperTwistingObserver<Model>>;
+            constexpr bool kFrictionState = std::is_same_v<E, ExtendedKalmanFilter<Model, true>>;
+            if constexpr (kInjection || kFrictionState) unknown.resize(n);
+            SignFunction sign = SignFunction::exact();
+            if constexpr (kFrictionState)
+              sign = SignFunction::tanh(spec.params.at("friction_sign_width").get<double>());
+            e.reset(initial_estimate(spec, samples.front()));
+            const auto start = Clock::now();
+            for (std::size_t k = 0; k < n; ++k) {
+              estimates[k] = e.step(samples[k]);
+              if constexpr (kInjection) unknown[k] = e.equivalent_injection();
+              if constexpr (kFrictionState) {
+                const Vec<N> level = e.friction_level();
+                for (int j = 0; j < N; ++j) unknown[k][j] = -level[j] * sign(estimates[k].qdot[j]);
+              }
+            }
+            run.ns_per_step =
+                std::chrono::duration<double, std::nano>(Clock::now() - start).count() / static_cast<double>(n);
+            run.rejected_measurements = e.rejected_measurements();
+          },
+          estimator);
+    } catch (const JsonInputError&) {
+      throw;
+    } catch (const std::invalid_argument& error) {
+      throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
+    }
+    run.steps = static_cast<long>(n);
+    run.q_hat.assign(N, std::vector<double>(n));
+    run.qdot_hat.assign(N, std::vector<double>(n));
+    if (!unknown.empty()) run.unknown_acceleration_hat.assign(N, std::vector<double>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      for (int j = 0; j < N; ++j) {
+        run.q_hat[j][k] = estimates[k].q[j];
+        run.qdot_hat[j][k] = estimates[k].qdot[j];
+        if (!unknown.empty()) run.unknown_acceleration_hat[j][k] = unknown[k][j];
+      }
+    }
+    if (reference) {
+      run.outcome = evaluate_estimates<N>(spec, c, samples, truth, estimates, run.ns_per_step * n, workspace);
+      if (!run.outcome->diverged) run.reference = reference_metrics(log.t, *reference, run.qdot_hat, o, log.step);
+    }
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+}  // namespace
+
+nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>& names, const IdentifiedModel& m) {
+  require(log.joints() == 1 && m.joints.size() == 1,
+          "estimate: without --scenario a log of one joint and its identification are needed (the log has " +
+              std::to_string(log.joints()) + " joints, " + m.source + " " + std::to_string(m.joints.size()) +
+              "); give --scenario with the plant of an n-joint log");
+  const IdentifiedJoint& joint = m.joints.front();
+  nlohmann::json estimators = nlohmann::json::array();
+  for (const std::string& name : names) {
+    nlohmann::json e = {{"name", name}};
+    if (name != "super_twisting" && name != "levant") {
+      // The tuning rule with what the identification knows; the file's own gains go to the others.
+      require(joint.acceleration_bound > 0.0, "estimate: " + name + " needs the log's largest |q''| (" + m.source +
+                                                  ".results.joints[0].f_plus.acceleration_bound is missing; identify "
+                                                  "again with this stobench)");
+      e["params"] = {{"rule", "default"},
+                     {"f_plus", joint.f_plus},
+                     {"acceleration_bound", joint.acceleration_bound},
+                     {"noise_std", joint.position_noise}};
+      // The model the file's f+ assumes: J and σ2 q̇ known, the dry friction unknown.
+      e["model"] = {{"viscous_friction", m.nominal_viscous}, {"dry_friction", false}};
+    }
+    estimators.push_back(std::move(e));
+  }
+  return {{"schema", "stobench/scenario/v1"},
+          {"name", "estimate"},
+          {"description", "the block identified in " + m.source + ", observed on a recorded log"},
+          {"plant",
+           {{"type", "mass_spring"},
+            {"mass", joint.inertia},
+            {"stiffness", 0.0},
+            {"friction", {{"law", "coulomb_viscous"}, {"coulomb", joint.coulomb}, {"viscous", joint.viscous}}}}},
+          {"initial_state", {{"q", {log.q[0].front()}}, {"qdot", {0.0}}}},
+          {"controller", {{"type", "none"}}},
+          {"sampling", {{"delta", log.step}, {"duration", log.t.back() - log.t.front()}}},
+          {"estimators", estimators}};
+}
+
+std::vector<std::vector<double>> zero_phase_reference_velocity(const MotionLog& log, double cutoff, int order) {
+  require(log.samples() > 3L * (order + 1) + 1, "estimate: the log has " + std::to_string(log.samples()) +
+                                                    " samples, too few for the reference velocity's filter");
+  std::vector<std::vector<double>> v;
+  const double h = log.step;
+  for (const std::vector<double>& q : log.q) {
+    const std::vector<double> f = filtfilt(butterworth_lowpass(order, cutoff, 1.0 / h), q);
+    const std::size_t n = f.size();
+    std::vector<double> d(n);
+    d.front() = (f[1] - f[0]) / h;
+    d.back() = (f[n - 1] - f[n - 2]) / h;
+    for (std::size_t k = 1; k + 1 < n; ++k) d[k] = (f[k + 1] - f[k - 1]) / (2.0 * h);
+    v.push_back(std::move(d));
+  }
+  return v;
+}
+
+std::vector<LogEstimatorRun> estimate_on_log(const CaseSpec& c, const MotionLog& log,
+                                             const std::vector<std::vector<double>>* reference,
+                                             const LogEstimationOptions& o) {
+  std::vector<const EstimatorSpec*> specs;
+  if (o.labels.empty()) {
+    for (const EstimatorSpec& e : c.estimators) specs.push_back(&e);
+  }
+  for (const std::string& label : o.labels) {
+    const auto it = std::find_if(c.estimators.begin(), c.estimators.end(),
+                                 [&](const EstimatorSpec& e) { return e.label == label; });
+    if (it == c.estimators.end()) {
+      std::vector<std::string> labels;
+      for (const EstimatorSpec& e : c.estimators) labels.push_back(e.label);
+      std::string message = "--estimators: the scenario has no estimator labelled \"" + label + "\"";
+      if (auto near = closest_match(label, labels)) message += " (did you mean \"" + *near + "\"?)";
+      throw std::invalid_argument(message);
+    }
+    specs.push_back(&*it);
+  }
+  return visit_plant(c.plant, c.plant_path, [&](const auto& plant) {
+    using Plant = std::decay_t<decltype(plant)>;
+    using Model = PlantNominalModel<ModelPlantOf<Plant>>;
+    require(log.joints() == Plant::kDim, "estimate: the log has " + std::to_string(log.joints()) +
+                                             " joint(s), the plant at " + c.plant_path + " " +
+                                             std::to_string(Plant::kDim));
+    require(std::abs(log.step - c.sampling.delta) <= 1e-6 * c.sampling.delta,
+            "estimate: the log's median step " + describe_value(log.step) + " s is not the scenario's sampling.delta " +
+                describe_value(c.sampling.delta) + " s; the estimators are discretized for the step they run at");
+    require(o.input_offset.empty() || static_cast<int>(o.input_offset.size()) == Plant::kDim,
+            "estimate: one input offset per joint expected");
+    std::vector<Model> models;
+    for (const EstimatorSpec* spec : specs) models.push_back(model_of(plant, *spec));
+    return run_estimators<Model>(c, specs, models, log, reference, o);
+  });
+}
+
+nlohmann::json to_json(const ReferenceMetrics& m) {
+  return {{"window", {m.window_start, m.window_end}},
+          {"rms", m.rms},
+          {"max", m.max},
+          {"lag", m.lag},
+          {"chattering", m.chattering}};
+}
+
+}  // namespace stobench
