@@ -61,6 +61,7 @@ stobench_add_test(identify_commands_test bench/cli/identify_commands_test.cc ${P
 stobench_add_test(identification_source_test bench/identification/identification_source_test.cc LIBS bench_identification)
 stobench_add_test(identification_logs_test bench/identification/identification_logs_test.cc LIBS bench_identification)
 stobench_add_test(identification_workflow_test bench/identification/identification_workflow_test.cc)
+stobench_add_test(log_estimation_test bench/identification/log_estimation_test.cc)
 stobench_add_test(random_test plants/random_test.cc)
 stobench_add_test(sensor_test plants/sensor_test.cc)
 stobench_add_test(friction_test plants/friction_test.cc)

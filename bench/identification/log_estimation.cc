@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
@@ -24,26 +25,29 @@ std::pair<std::size_t, std::size_t> window_indices(const std::vector<double>& t,
   return {static_cast<std::size_t>(begin), static_cast<std::size_t>(end)};
 }
 
-/// The shift s in [−max_shift, max_shift] samples that maximizes Σ_k (x_k − x̄)(r_{k−s} − r̄) over [begin, end).
+/// The shift s in [−max_shift, max_shift] samples that maximizes the correlation coefficient of x_k and r_{k−s} over
+/// the k of [begin, end) where both are (so that every shift is judged on its own overlap, not on fewer terms).
 long best_lag(const std::vector<double>& x, const std::vector<double>& r, std::size_t begin, std::size_t end,
               long max_shift) {
-  const auto mean = [&](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (std::size_t k = begin; k < end; ++k) sum += v[k];
-    return sum / static_cast<double>(end - begin);
-  };
-  const double x_mean = mean(x), r_mean = mean(r);
   long best = 0;
   double best_value = -std::numeric_limits<double>::infinity();
   for (long s = -max_shift; s <= max_shift; ++s) {
-    double sum = 0.0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const long i = static_cast<long>(k) - s;
-      if (i < static_cast<long>(begin) || i >= static_cast<long>(end)) continue;
-      sum += (x[k] - x_mean) * (r[static_cast<std::size_t>(i)] - r_mean);
+    const long from = static_cast<long>(begin) + std::max(0L, s), to = static_cast<long>(end) + std::min(0L, s);
+    double sx = 0.0, sr = 0.0, sxx = 0.0, srr = 0.0, sxr = 0.0;
+    for (long k = from; k < to; ++k) {
+      const double a = x[static_cast<std::size_t>(k)], b = r[static_cast<std::size_t>(k - s)];
+      sx += a;
+      sr += b;
+      sxx += a * a;
+      srr += b * b;
+      sxr += a * b;
     }
-    if (sum > best_value) {
-      best_value = sum;
+    const double count = static_cast<double>(to - from);
+    const double covariance = sxr - sx * sr / count;
+    const double spread = std::sqrt((sxx - sx * sx / count) * (srr - sr * sr / count));
+    const double value = spread > 0.0 ? covariance / spread : 0.0;
+    if (value > best_value) {
+      best_value = value;
       best = s;
     }
   }

@@ -20,7 +20,8 @@
 // zero_phase_reference_velocity), over a window [t0, t1] of the log:
 //   rms, max      of max_j |v_j − q̂̇_j| over the window;
 //   lag           the shift s (in seconds, positive when the estimate is late) that maximizes the
-//                 cross-correlation Σ_k (q̂̇_k − mean)(v_{k−s} − mean) over the window, |s| ≤ max_lag;
+//                 correlation coefficient of q̂̇_k and v_{k−s} over the window (on the samples where
+//                 both are), |s| ≤ max_lag;
 //   chattering    the total variation of q̂̇ over that of v in the window (1: as smooth as v).
 // The largest coordinate's lag, the mean chattering of the coordinates.
 
