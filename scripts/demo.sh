@@ -37,12 +37,25 @@ cp "$build_dir/studies/identified_observers/table.json" "$build_dir/studies/iden
 
 echo "== a real machine: the EMPS benchmark"
 # Its files are not part of the repository (README: where to get them); the logs converted from
-# them stay in build/, only the fit is published.
+# them stay in build/, only the fits, the observers' tables and a figure are published.
 if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); import emps; print(emps.data_dir())' 2>/dev/null)"; then
   "$python" bench/datasets/emps.py --data-dir "$emps_dir" --out "$build_dir/emps"
   mkdir -p results/emps
   (cd "$build_dir/emps" && "$stobench" idim DATA_EMPS.csv --offset --validate DATA_EMPS_PULSES.csv \
     --out "$repo/results/emps/idim.json")
+  # The observers on the real encoder, with the gains and model of the project's own fit of DATA_EMPS,
+  # against the non-causal zero-phase reference velocity; the traces hold the data, so only the
+  # tables, the fit's parameters and one figure are published. The rules' noise is the encoder's
+  # own: its resolution of 5e-8 m over sqrt(12).
+  (cd "$build_dir/emps" && "$stobench" identify DATA_EMPS.csv --model coulomb_viscous --offset --out id.json)
+  cp "$build_dir/emps/id.json" results/emps/id.json
+  for run in DATA_EMPS DATA_EMPS_PULSES; do
+    (cd "$build_dir/emps" && "$stobench" estimate "$run.csv" --identification id.json --reference zero_phase \
+      --noise-std 1.443e-8 --out "estimate_$run")
+    cp "$build_dir/emps/estimate_$run/summary.json" "results/emps/observers_$run.json"
+    cp "$build_dir/emps/estimate_$run/summary.md" "results/emps/observers_$run.md"
+  done
+  "$python" bench/plots/plot_estimates.py "$build_dir/emps/estimate_DATA_EMPS/summary.json" results/emps/observers 2.9 3.5
 else
   echo "EMPS skipped: its files are not here; download them from nonlinearbenchmark.org and set STOBENCH_EMPS_DIR (README)"
 fi

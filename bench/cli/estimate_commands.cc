@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,7 @@ struct EstimateCommand {
   double reference_cutoff = 100.0;
   int reference_order = 4;
   double max_lag = 0.1;
+  std::optional<double> noise_std;  ///< the rules' noise level; default: the identification's residual σ
 };
 
 /// The scenario the estimators come from: the --scenario file, or one built from the log and the
@@ -59,7 +61,7 @@ nlohmann::json estimators_scenario(const EstimateCommand& o, const MotionLog& lo
     }
     const IdentificationUse first = parse_identification_use(o.identifications.front());
     const IdentifiedModel model = read_identification(read_json_file(first.file), first.file);
-    document = log_scenario(log, names, model);
+    document = log_scenario(log, names, model, o.noise_std);
     for (const IdentifiedJoint& j : model.joints) input_offset.push_back(j.offset);
     source = "the scenario of " + o.log_path + " and " + first.file;
     // Only super_twisting and levant take gains from the file; the others have their rules already.
@@ -119,22 +121,29 @@ std::string markdown(const std::vector<LogEstimatorRun>& runs, const std::string
     for (const LogEstimatorRun& r : runs) out << "| " << r.label << " | " << cell(r.ns_per_step, "%.0f") << " |\n";
     return out.str();
   }
+  // Run's band metrics only against a true velocity (a simulated log); against a non-causal reference the
+  // window's metrics say it all.
+  const bool truth = reference_kind == "log";
   const LogEstimatorRun& first = runs.front();
   out << "Velocity estimates against the reference (" << reference_kind << ") over t in [";
   if (first.reference) out << first.reference->window_start << ", " << first.reference->window_end;
-  out << "] s.\n\n| estimator | RMS | max | lag [ms] | chattering | convergence [s] | RMS after conv. | ns/step |\n"
-         "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "] s.\n\n| estimator | RMS | max | lag [ms] | chattering |"
+      << (truth ? " convergence [s] | RMS after conv. |" : "") << " ns/step |\n|---|---:|---:|---:|---:|"
+      << (truth ? "---:|---:|" : "") << "---:|\n";
   for (const LogEstimatorRun& r : runs) {
     out << "| " << r.label << " | ";
     if (!r.reference) {
-      out << "diverged | | | | | | " << cell(r.ns_per_step, "%.0f") << " |\n";
+      out << "diverged | | | |" << (truth ? " | |" : "") << " " << cell(r.ns_per_step, "%.0f") << " |\n";
       continue;
     }
-    const ErrorMetrics& v = r.outcome->velocity;
     out << cell(r.reference->rms, "%.4g") << " | " << cell(r.reference->max, "%.4g") << " | "
-        << cell(1e3 * r.reference->lag, "%.1f") << " | " << cell(r.reference->chattering, "%.3g") << " | "
-        << (v.convergence_time ? cell(*v.convergence_time, "%.4g") : std::string("never")) << " | "
-        << cell(v.rms_after_convergence, "%.4g") << " | " << cell(r.ns_per_step, "%.0f") << " |\n";
+        << cell(1e3 * r.reference->lag, "%.1f") << " | " << cell(r.reference->chattering, "%.3g") << " | ";
+    if (truth) {
+      const ErrorMetrics& v = r.outcome->velocity;
+      out << (v.convergence_time ? cell(*v.convergence_time, "%.4g") : std::string("never")) << " | "
+          << cell(v.rms_after_convergence, "%.4g") << " | ";
+    }
+    out << cell(r.ns_per_step, "%.0f") << " |\n";
   }
   return out.str();
 }
@@ -263,6 +272,10 @@ void add_estimate_commands(CLI::App& app) {
   cmd->add_option("--max-lag", o->max_lag, "the largest lag the cross-correlation tries [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--noise-std", o->noise_std,
+                  "without --scenario: the position noise sigma the tuning rules use (an encoder's: its resolution / "
+                  "sqrt(12)); default: the identification's robust sigma of its position residuals")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o] { estimate(*o); });
 }
 

@@ -176,7 +176,8 @@ std::vector<LogEstimatorRun> run_estimators(const CaseSpec& c, const std::vector
 
 }  // namespace
 
-nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>& names, const IdentifiedModel& m) {
+nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>& names, const IdentifiedModel& m,
+                            std::optional<double> noise_std) {
   require(log.joints() == 1 && m.joints.size() == 1,
           "estimate: without --scenario a log of one joint and its identification are needed (the log has " +
               std::to_string(log.joints()) + " joints, " + m.source + " " + std::to_string(m.joints.size()) +
@@ -193,7 +194,7 @@ nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>
       e["params"] = {{"rule", "default"},
                      {"f_plus", joint.f_plus},
                      {"acceleration_bound", joint.acceleration_bound},
-                     {"noise_std", joint.position_noise}};
+                     {"noise_std", noise_std.value_or(joint.position_noise)}};
       // The model the file's f+ assumes: J and σ2 q̇ known, the dry friction unknown.
       e["model"] = {{"viscous_friction", m.nominal_viscous}, {"dry_friction", false}};
     }

@@ -13,7 +13,7 @@
 // sampled at the log's median step for its duration; super_twisting and levant then take their
 // gains and model from the file (bench/identification/identification_source.h), every other
 // estimator its tuning rule (estimators/tuning_rules.h) with the file's f+, largest |q̈| and the
-// robust σ of its position residuals as the noise level. The identified offset c is a known force:
+// robust σ of its position residuals (or a given σ) as the noise level. The identified offset c is a known force:
 // those estimators see u − c.
 //
 // Metrics against a reference velocity v (the log's qdot column, or a non-causal reference such as
@@ -37,9 +37,12 @@
 
 namespace stobench {
 
-/// The scenario document of a log without one (see above); names are estimator names. Throws
-/// std::invalid_argument naming the estimator and what to give when the file lacks a value it needs.
-nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>& names, const IdentifiedModel& model);
+/// The scenario document of a log without one (see above); names are estimator names; noise_std, when
+/// given, is the rules' noise level instead of the fit's residual σ (which on a real machine holds the
+/// model's error too: an encoder's own noise is its resolution Δ/√12). Throws std::invalid_argument
+/// naming the estimator and what to give when the file lacks a value it needs.
+nlohmann::json log_scenario(const MotionLog& log, const std::vector<std::string>& names, const IdentifiedModel& model,
+                            std::optional<double> noise_std = std::nullopt);
 
 /// The non-causal reference velocity of each joint: the position filtered forward and backward by a
 /// Butterworth low-pass of `order` and `cutoff` [Hz] (identification/zero_phase_filter.h), then
