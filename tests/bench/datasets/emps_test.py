@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """bench/datasets/emps.py on the EMPS benchmark's own files: the checksums, an altered file refused,
-and the logs it writes, read back here and by stobench's own log reader.
+the logs it writes, read back here and by stobench's own log reader, the reference fit, and the
+observers on the encoder (stobench estimate) giving the published table.
 
 Usage: emps_test.py STOBENCH_BINARY   (the data from $STOBENCH_EMPS_DIR or ../shared/data/emps;
 exit 77, which ctest reports as skipped, with a line saying so when they are not there)
@@ -104,6 +105,33 @@ class Emps(unittest.TestCase):
             self.assertGreater(validation, joint["relative_error"])
             self.assertLess(validation, 0.10)
 
+    def test_the_observers_on_the_encoder_give_the_published_table(self):
+        # The demo's commands: the project's own fit of DATA_EMPS, then every estimator on the encoder
+        # against the zero-phase reference, the rules at the encoder's sigma (5e-8 m / sqrt(12)).
+        root = Path(__file__).resolve().parents[3]
+        published = json.loads((root / "results" / "emps" / "observers_DATA_EMPS.json").read_text())
+        with tempfile.TemporaryDirectory() as tmp:
+            emps.convert(self.folder, tmp)
+            fit = subprocess.run([self.binary, "identify", "DATA_EMPS.csv", "--model", "coulomb_viscous", "--offset",
+                                  "--out", "id.json"], capture_output=True, text=True, cwd=tmp)
+            self.assertEqual(fit.returncode, 0, fit.stderr)
+            run = subprocess.run([self.binary, "estimate", "DATA_EMPS.csv", "--identification", "id.json",
+                                  "--reference", "zero_phase", "--noise-std", "1.443e-8", "--out", "est"],
+                                 capture_output=True, text=True, cwd=tmp)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            ours = json.loads((Path(tmp) / "est" / "summary.json").read_text())
+        self.assertEqual(ours["reference"], published["reference"])
+        self.assertEqual([e["label"] for e in ours["estimators"]], [e["label"] for e in published["estimators"]])
+        for mine, theirs in zip(ours["estimators"], published["estimators"]):
+            self.assertEqual(mine["params"], theirs["params"], mine["label"])
+            for key in ("rms", "max", "lag", "chattering"):
+                # The same binary on the same samples gives the same bits; 1e-9 admits another libm.
+                self.assertAlmostEqual(mine["reference_metrics"][key], theirs["reference_metrics"][key],
+                                       delta=1e-9 * max(1.0, abs(theirs["reference_metrics"][key])),
+                                       msg=f"{mine['label']}.{key}")
+        # The traces hold the benchmark's data: none is published.
+        self.assertEqual(sorted(p.name for p in (root / "results" / "emps").glob("*.csv")), [])
+
     def test_stobench_reads_the_log(self):
         with tempfile.TemporaryDirectory() as tmp:
             emps.convert(self.folder, tmp)
@@ -120,7 +148,7 @@ class Emps(unittest.TestCase):
 if __name__ == "__main__":
     if len(sys.argv) != 2:
         sys.exit(__doc__)
-    Emps.binary = sys.argv.pop(1)
+    Emps.binary = str(Path(sys.argv.pop(1)).resolve())
     try:
         Emps.folder = emps.data_dir()
     except emps.EmpsError as e:
