@@ -18,6 +18,7 @@ figure made to fail, so a checker that sees nothing cannot pass.
 """
 import copy
 import json
+import math
 import re
 import shutil
 import sys
@@ -35,6 +36,7 @@ OVERLAP_PX = 0.5
 ROOT = Path(sys.argv[1]).resolve() if len(sys.argv) == 2 else sys.exit(__doc__)
 sys.path.insert(0, str(ROOT / "bench" / "plots"))
 import figure_style  # noqa: E402
+import plot_estimates  # noqa: E402
 import plot_figures  # noqa: E402
 import plot_identification  # noqa: E402
 import plot_pareto  # noqa: E402
@@ -157,6 +159,27 @@ def converged_at_once_table(base):
     return table
 
 
+def synthetic_estimates(work):
+    """A summary of `stobench estimate` with three estimators' traces (the published one's traces hold the
+    EMPS data and are not in results/): a reversal of a sine velocity, the estimates late by 2 to 6 ms."""
+    names = ["super_twisting", "ekf_friction", "kalman"]
+    summary = {"reference": {"kind": "zero_phase"},
+               "scenario": {"plant": {"type": "mass_spring", "mass": 95.0, "friction": {"coulomb": 20.0}},
+                            "estimators": [{"name": n} for n in names]},
+               "estimators": [{"label": n, "trace": f"{n}_trace.csv"} for n in names]}
+    for i, name in enumerate(names):
+        rows = ["t,q,q_hat,qdot_hat,qdot_reference" + (",xi_hat" if name != "kalman" else "")]
+        for k in range(1000):
+            t = k * 1e-3
+            v, late = 0.04 * math.cos(2 * math.pi * t), 0.04 * math.cos(2 * math.pi * (t - 0.002 * (i + 1)))
+            xi = -(20.0 / 95.0) * math.tanh(late / 0.005)
+            rows.append(f"{t},0,0,{late},{v}" + (f",{xi}" if name != "kalman" else ""))
+        (work / f"{name}_trace.csv").write_text("\n".join(rows) + "\n")
+    path = work / "summary.json"
+    path.write_text(json.dumps(summary))
+    return path
+
+
 def main():
     started = time.monotonic()
     check_the_checker()
@@ -170,6 +193,9 @@ def main():
         plot_figures.plot_discretizations(work / "discretizations")
         plot_figures.plot_stick_slip(work / "stick_slip")
         plot_identification.plot_identification(work / "identification" / "id.json")
+        (work / "estimates").mkdir()
+        plot_estimates.plot_estimates(synthetic_estimates(work / "estimates"), work / "estimates" / "observers",
+                                      0.0, 0.999)
         plot_tuned_gains.main(["plot_tuned_gains.py", str(work / "tuned_gains" / "table.json"),
                                str(work / "tuned_gains")])
         tables = {p.parent.name: json.loads(p.read_text()) for p in sorted((results / "studies").glob("*/table.json"))}
