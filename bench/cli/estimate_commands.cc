@@ -3,6 +3,7 @@
 // docs/identification.md.
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -159,6 +160,18 @@ void estimate(const EstimateCommand& o) {
     throw JsonInputError(source + ": $.sweep", "estimate runs one case on a log; remove the sweep");
   }
   const CaseSpec c = parse_case(scenario.grid.front().scenario, source + ": $");
+  for (const EstimatorSpec& e : c.estimators) {
+    // A label names its trace file in --out: nothing that could leave it.
+    const bool plain =
+        !e.label.empty() && e.label.front() != '.' && std::all_of(e.label.begin(), e.label.end(), [](unsigned char ch) {
+          return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
+        });
+    if (!plain) {
+      throw JsonInputError(e.path + ".label", "\"" + e.label +
+                                                  "\" cannot name a trace file; use letters, digits, '_', '-' "
+                                                  "and '.' (not first)");
+    }
+  }
 
   LogEstimationOptions options;
   if (!o.scenario.empty() && !o.estimators.empty() && o.estimators != "all") {

@@ -225,6 +225,12 @@ TEST(LogEstimation, BadLogsUnknownEstimatorsAndMissingGainsAreRefusedByName) {
                   {"no estimator labelled \"levnt\"", "did you mean \"levant\""});
   expect_rejected(dir, shell_quote(log) + " --scenario " + shell_quote(scenario) + " --reference log",
                   {"no qdot column", "--reference zero_phase"});
+  nlohmann::json escaping = s;
+  escaping["estimators"][0]["label"] = "../outside";
+  write_text(dir / "escaping.json", escaping.dump());
+  expect_rejected(dir, shell_quote(log) + " --scenario " + shell_quote(dir / "escaping.json"),
+                  {"$.estimators[0].label", "cannot name a trace file"});
+  EXPECT_FALSE(fs::exists(dir / "outside_trace.csv"));
   s["sampling"]["delta"] = 1e-4;
   write_text(scenario, s.dump());
   expect_rejected(dir, shell_quote(log) + " --scenario " + shell_quote(scenario), {"median step", "sampling.delta"});
