@@ -1,19 +1,12 @@
 #include "bench/identification/log_estimation.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
-#include <variant>
 
-#include "bench/registry/estimator_set.h"
-#include "bench/registry/plant_registry.h"
 #include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
 #include "identification/zero_phase_filter.h"
-#include "plants/nominal_model.h"
 
 namespace stobench {
 namespace {
@@ -82,96 +75,6 @@ ReferenceMetrics reference_metrics(const std::vector<double>& t, const std::vect
     m.chattering += total_variation_ratio(r, x, 0) / static_cast<double>(reference.size());
   }
   return m;
-}
-
-/// Every named estimator of the case stepped over the samples, its model built for the plant (models[i] for
-/// specs[i]); templated on the model only, as the cell runner.
-template <NominalModel Model>
-std::vector<LogEstimatorRun> run_estimators(const CaseSpec& c, const std::vector<const EstimatorSpec*>& specs,
-                                            const std::vector<Model>& models, const MotionLog& log,
-                                            const std::vector<std::vector<double>>* reference,
-                                            const LogEstimationOptions& o) {
-  constexpr int N = Model::kDim;
-  using Clock = std::chrono::steady_clock;
-  const std::size_t n = log.t.size();
-  std::vector<Sample<N>> samples(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    samples[k].t = log.t[k];
-    for (int j = 0; j < N; ++j) {
-      samples[k].y[j] = log.q[j][k];
-      samples[k].u[j] = log.u[j][k] - (o.input_offset.empty() ? 0.0 : o.input_offset[j]);
-    }
-  }
-  // Run's truth, as far as a log knows it: the measured position and the reference velocity.
-  std::vector<Estimate<N>> truth;
-  if (reference) {
-    truth.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      for (int j = 0; j < N; ++j) {
-        truth[k].q[j] = log.q[j][k];
-        truth[k].qdot[j] = (*reference)[j][k];
-      }
-    }
-  }
-  std::vector<LogEstimatorRun> runs;
-  CellWorkspace workspace;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const EstimatorSpec& spec = *specs[i];
-    AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, models[i], c.sampling.delta, spec.path);
-    LogEstimatorRun run;
-    run.label = spec.label;
-    run.name = spec.name;
-    run.params = estimator_params(estimator);
-    std::vector<Estimate<N>> estimates(n);
-    std::vector<Vec<N>> unknown;
-    try {
-      std::visit(
-          [&](auto& e) {
-            using E = std::decay_t<decltype(e)>;
-            constexpr bool kInjection = std::is_same_v<E, SuperTwistingObserver<Model>>;
-            constexpr bool kFrictionState = std::is_same_v<E, ExtendedKalmanFilter<Model, true>>;
-            if constexpr (kInjection || kFrictionState) unknown.resize(n);
-            SignFunction sign = SignFunction::exact();
-            if constexpr (kFrictionState)
-              sign = SignFunction::tanh(spec.params.at("friction_sign_width").get<double>());
-            e.reset(initial_estimate(spec, samples.front()));
-            const auto start = Clock::now();
-            for (std::size_t k = 0; k < n; ++k) {
-              estimates[k] = e.step(samples[k]);
-              if constexpr (kInjection) unknown[k] = e.equivalent_injection();
-              if constexpr (kFrictionState) {
-                const Vec<N> level = e.friction_level();
-                for (int j = 0; j < N; ++j) unknown[k][j] = -level[j] * sign(estimates[k].qdot[j]);
-              }
-            }
-            run.ns_per_step =
-                std::chrono::duration<double, std::nano>(Clock::now() - start).count() / static_cast<double>(n);
-            run.rejected_measurements = e.rejected_measurements();
-          },
-          estimator);
-    } catch (const JsonInputError&) {
-      throw;
-    } catch (const std::invalid_argument& error) {
-      throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
-    }
-    run.steps = static_cast<long>(n);
-    run.q_hat.assign(N, std::vector<double>(n));
-    run.qdot_hat.assign(N, std::vector<double>(n));
-    if (!unknown.empty()) run.unknown_acceleration_hat.assign(N, std::vector<double>(n));
-    for (std::size_t k = 0; k < n; ++k) {
-      for (int j = 0; j < N; ++j) {
-        run.q_hat[j][k] = estimates[k].q[j];
-        run.qdot_hat[j][k] = estimates[k].qdot[j];
-        if (!unknown.empty()) run.unknown_acceleration_hat[j][k] = unknown[k][j];
-      }
-    }
-    if (reference) {
-      run.outcome = evaluate_estimates<N>(spec, c, samples, truth, estimates, run.ns_per_step * n, workspace);
-      if (!run.outcome->diverged) run.reference = reference_metrics(log.t, *reference, run.qdot_hat, o, log.step);
-    }
-    runs.push_back(std::move(run));
-  }
-  return runs;
 }
 
 }  // namespace
@@ -250,21 +153,42 @@ std::vector<LogEstimatorRun> estimate_on_log(const CaseSpec& c, const MotionLog&
     }
     specs.push_back(&*it);
   }
-  return visit_plant(c.plant, c.plant_path, [&](const auto& plant) {
-    using Plant = std::decay_t<decltype(plant)>;
-    using Model = PlantNominalModel<ModelPlantOf<Plant>>;
-    require(log.joints() == Plant::kDim, "estimate: the log has " + std::to_string(log.joints()) +
-                                             " joint(s), the plant at " + c.plant_path + " " +
-                                             std::to_string(Plant::kDim));
-    require(std::abs(log.step - c.sampling.delta) <= 1e-6 * c.sampling.delta,
-            "estimate: the log's median step " + describe_value(log.step) + " s is not the scenario's sampling.delta " +
-                describe_value(c.sampling.delta) + " s; the estimators are discretized for the step they run at");
-    require(o.input_offset.empty() || static_cast<int>(o.input_offset.size()) == Plant::kDim,
-            "estimate: one input offset per joint expected");
-    std::vector<Model> models;
-    for (const EstimatorSpec* spec : specs) models.push_back(model_of(plant, *spec));
-    return run_estimators<Model>(c, specs, models, log, reference, o);
-  });
+  require(std::abs(log.step - c.sampling.delta) <= 1e-6 * c.sampling.delta,
+          "estimate: the log's median step " + describe_value(log.step) + " s is not the scenario's sampling.delta " +
+              describe_value(c.sampling.delta) + " s; the estimators are discretized for the step they run at");
+  require(o.input_offset.empty() || static_cast<int>(o.input_offset.size()) == log.joints(),
+          "estimate: one input offset per joint expected");
+  std::vector<std::vector<double>> u = log.u;
+  for (std::size_t j = 0; j < o.input_offset.size(); ++j) {
+    for (double& x : u[j]) x -= o.input_offset[j];
+  }
+  const RecordedSamples samples{.t = &log.t, .y = &log.q, .u = &u, .reference_velocity = reference};
+  std::vector<LogEstimatorRun> runs;
+  for (const EstimatorSpec* spec : specs) {
+    RecordedEstimates e;
+    try {
+      e = run_on_recorded(c, *spec, samples);
+    } catch (const JsonInputError&) {
+      throw;
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument("estimate: " + std::string(error.what()));
+    }
+    LogEstimatorRun run;
+    run.label = spec->label;
+    run.name = spec->name;
+    run.params = std::move(e.params);
+    run.q_hat = std::move(e.q_hat);
+    run.qdot_hat = std::move(e.qdot_hat);
+    run.unknown_acceleration_hat = std::move(e.unknown_acceleration_hat);
+    run.outcome = std::move(e.outcome);
+    run.steps = log.samples();
+    run.rejected_measurements = e.rejected_measurements;
+    run.ns_per_step = e.ns_per_step;
+    if (run.outcome && !run.outcome->diverged)
+      run.reference = reference_metrics(log.t, *reference, run.qdot_hat, o, log.step);
+    runs.push_back(std::move(run));
+  }
+  return runs;
 }
 
 nlohmann::json to_json(const ReferenceMetrics& m) {

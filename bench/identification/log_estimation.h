@@ -33,6 +33,7 @@
 #include "bench/identification/identification_source.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
+#include "bench/study/recorded_run.h"
 #include "identification/log_csv.h"
 
 namespace stobench {

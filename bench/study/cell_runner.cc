@@ -13,6 +13,9 @@
 #include "bench/metrics/divergence.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/study/recorded_run.h"
+#include "estimators/parameter_checks.h"
+#include "estimators/sign.h"
 #include "plants/nominal_model.h"
 
 namespace stobench {
@@ -219,6 +222,95 @@ void set_error_metrics(const CaseSpec& c, std::span<const double> t, std::span<c
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
   return total_variation_ratio_of(
       truth.size(), [&](std::size_t k) { return truth[k]; }, [&](std::size_t k) { return estimate[k]; }, from);
+}
+
+namespace {
+
+/// run_on_recorded for the estimators' model type of the case's plant.
+template <NominalModel Model>
+RecordedEstimates run_recorded_typed(const CaseSpec& c, const EstimatorSpec& spec, const Model& model,
+                                     const RecordedSamples& recorded) {
+  constexpr int N = Model::kDim;
+  using Clock = std::chrono::steady_clock;
+  const std::size_t n = recorded.t->size();
+  require(static_cast<int>(recorded.y->size()) == N && static_cast<int>(recorded.u->size()) == N,
+          "the samples have " + std::to_string(recorded.y->size()) + " joint(s), the plant at " + c.plant_path + " " +
+              std::to_string(N));
+  std::vector<Sample<N>> samples(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    samples[k].t = (*recorded.t)[k];
+    for (int j = 0; j < N; ++j) {
+      samples[k].y[j] = (*recorded.y)[j][k];
+      samples[k].u[j] = (*recorded.u)[j][k];
+    }
+  }
+  AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, model, c.sampling.delta, spec.path);
+  RecordedEstimates out;
+  out.params = estimator_params(estimator);
+  std::vector<Estimate<N>> estimates(n);
+  std::vector<Vec<N>> unknown;
+  double elapsed_ns = 0.0;
+  try {
+    std::visit(
+        [&](auto& e) {
+          using E = std::decay_t<decltype(e)>;
+          constexpr bool kInjection = std::is_same_v<E, SuperTwistingObserver<Model>>;
+          constexpr bool kFrictionState = std::is_same_v<E, ExtendedKalmanFilter<Model, true>>;
+          if constexpr (kInjection || kFrictionState) unknown.resize(n);
+          SignFunction sign = SignFunction::exact();
+          if constexpr (kFrictionState) sign = SignFunction::tanh(spec.params.at("friction_sign_width").get<double>());
+          e.reset(initial_estimate(spec, samples.front()));
+          const auto start = Clock::now();
+          for (std::size_t k = 0; k < n; ++k) {
+            estimates[k] = e.step(samples[k]);
+            if constexpr (kInjection) unknown[k] = e.equivalent_injection();
+            if constexpr (kFrictionState) {
+              const Vec<N> level = e.friction_level();
+              for (int j = 0; j < N; ++j) unknown[k][j] = -level[j] * sign(estimates[k].qdot[j]);
+            }
+          }
+          elapsed_ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+          out.rejected_measurements = e.rejected_measurements();
+        },
+        estimator);
+  } catch (const JsonInputError&) {
+    throw;
+  } catch (const std::invalid_argument& error) {
+    throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
+  }
+  out.ns_per_step = elapsed_ns / static_cast<double>(n);
+  out.q_hat.assign(N, std::vector<double>(n));
+  out.qdot_hat.assign(N, std::vector<double>(n));
+  if (!unknown.empty()) out.unknown_acceleration_hat.assign(N, std::vector<double>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int j = 0; j < N; ++j) {
+      out.q_hat[j][k] = estimates[k].q[j];
+      out.qdot_hat[j][k] = estimates[k].qdot[j];
+      if (!unknown.empty()) out.unknown_acceleration_hat[j][k] = unknown[k][j];
+    }
+  }
+  if (recorded.reference_velocity) {
+    // The truth, as far as a record knows it: the measured position and the reference velocity.
+    std::vector<Estimate<N>> truth(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (int j = 0; j < N; ++j) {
+        truth[k].q[j] = samples[k].y[j];
+        truth[k].qdot[j] = (*recorded.reference_velocity)[j][k];
+      }
+    }
+    CellWorkspace workspace;
+    out.outcome = evaluate_estimates<N>(spec, c, samples, truth, estimates, elapsed_ns, workspace);
+  }
+  return out;
+}
+
+}  // namespace
+
+RecordedEstimates run_on_recorded(const CaseSpec& c, const EstimatorSpec& spec, const RecordedSamples& samples) {
+  return visit_plant(c.plant, c.plant_path, [&](const auto& plant) {
+    using Model = PlantNominalModel<ModelPlantOf<std::decay_t<decltype(plant)>>>;
+    return run_recorded_typed<Model>(c, spec, model_of(plant, spec), samples);
+  });
 }
 
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,
