@@ -8,7 +8,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 

@@ -21,7 +21,7 @@
 #include "bench/io/provenance.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/study/scenario.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

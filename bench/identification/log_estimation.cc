@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 #include "identification/zero_phase_filter.h"
 
 namespace stobench {

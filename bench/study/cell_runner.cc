@@ -14,9 +14,9 @@
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
 #include "bench/study/recorded_run.h"
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "plants/nominal_model.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/plants/nominal_model.h"
 
 namespace stobench {
 namespace {
