@@ -212,7 +212,9 @@ CaseSpec paper_case(const PaperExampleConfig& config) {
                                     {"injection_time_constant", config.injection_time_constant}}
                    : tuned_params(name, knowledge);
     e.model_terms = kPaperObserverTerms;
-    e.initial_estimate = config.observer_start == ObserverStart::kMeasuredPosition ? "measured" : "zero";
+    e.initial_estimate.kind = config.observer_start == ObserverStart::kMeasuredPosition
+                                  ? InitialEstimateSpec::Kind::kMeasured
+                                  : InitialEstimateSpec::Kind::kZero;
     e.path = "paper_example.estimators[" + std::to_string(i) + "]";
     c.estimators.push_back(std::move(e));
   }

@@ -156,6 +156,30 @@ std::vector<double> read_vector(JsonObjectReader& r, const std::string& key) {
   return r.numbers(key, v.size());
 }
 
+/// "initial_estimate": "zero", "measured" or {"q": [...], "qdot": [...]}.
+InitialEstimateSpec read_initial_estimate(JsonObjectReader& e) {
+  InitialEstimateSpec s;
+  s.path = e.child_path("initial_estimate");
+  const nlohmann::json* j = e.optional("initial_estimate");
+  if (!j) return s;
+  if (j->is_object()) {
+    JsonObjectReader r(*j, s.path);
+    s.kind = InitialEstimateSpec::Kind::kGiven;
+    s.q = read_vector(r, "q");
+    s.qdot = read_vector(r, "qdot");
+    r.finish();
+    return s;
+  }
+  if (!j->is_string()) {
+    throw JsonInputError(s.path,
+                         "expected \"zero\", \"measured\" or {\"q\": [...], \"qdot\": [...]}, got " + json_snippet(*j));
+  }
+  s.kind = e.choice("initial_estimate", {"zero", "measured"}, "zero") == "measured"
+               ? InitialEstimateSpec::Kind::kMeasured
+               : InitialEstimateSpec::Kind::kZero;
+  return s;
+}
+
 }  // namespace
 
 CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
@@ -253,7 +277,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
       spec.params.update(scheme);
     }
     spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
-    spec.initial_estimate = e.choice("initial_estimate", {"zero", "measured"}, "zero");
+    spec.initial_estimate = read_initial_estimate(e);
     spec.path = path;
     e.finish();
     if (!labels.insert(spec.label).second) {
@@ -275,6 +299,7 @@ void check_case(const CaseSpec& spec) {
     initial_state<N>(spec);
     for (const EstimatorSpec& e : spec.estimators) {
       make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
+      initial_estimate_of<N>(e, Vec<N>::Zero());
     }
   });
 }

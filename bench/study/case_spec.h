@@ -14,6 +14,14 @@
 
 namespace stobench {
 
+/// x̂(0): "zero" (the paper's choice), "measured" (x̂1(0) = y(0), x̂2(0) = 0) or given per coordinate.
+struct InitialEstimateSpec {
+  enum class Kind { kZero, kMeasured, kGiven };
+  Kind kind = Kind::kZero;
+  std::vector<double> q, qdot;  ///< kGiven: x̂1(0) and x̂2(0)
+  std::string path;             ///< its JSON path, for error messages
+};
+
 struct EstimatorSpec {
   std::string name;                  ///< a name of estimator_names()
   std::string label;                 ///< unique within the scenario; defaults to the name
@@ -24,8 +32,8 @@ struct EstimatorSpec {
   std::string mismatch_friction_path;
   std::optional<double> mismatch_inertia;  ///< the model's inertia (null: the plant's, plant_registry.h)
   std::string mismatch_inertia_path;
-  std::string initial_estimate = "zero";  ///< "zero" (the paper's choice) or "measured"
-  std::string path;                       ///< its JSON path (the list element), for error messages
+  InitialEstimateSpec initial_estimate;
+  std::string path;  ///< its JSON path (the list element), for error messages
 };
 
 struct CaseSpec {
@@ -64,6 +72,26 @@ Estimate<N> initial_state(const CaseSpec& spec) {
     x0.qdot[j] = spec.qdot0[j];
   }
   return x0;
+}
+
+/// The estimator's x̂(0) for n coordinates, y0 being the first measurement (errors when given values have
+/// another count).
+template <int N>
+Estimate<N> initial_estimate_of(const EstimatorSpec& e, const Vec<N>& y0) {
+  const InitialEstimateSpec& s = e.initial_estimate;
+  Estimate<N> x;
+  if (s.kind == InitialEstimateSpec::Kind::kMeasured) x.q = y0;
+  if (s.kind == InitialEstimateSpec::Kind::kGiven) {
+    if (s.q.size() != N || s.qdot.size() != N) {
+      throw JsonInputError(s.path, "expected q and qdot of " + std::to_string(N) + " coordinates for this plant, got " +
+                                       std::to_string(s.q.size()) + " and " + std::to_string(s.qdot.size()));
+    }
+    for (int j = 0; j < N; ++j) {
+      x.q[j] = s.q[j];
+      x.qdot[j] = s.qdot[j];
+    }
+  }
+  return x;
 }
 
 /// The estimator's nominal model of plant (plant_registry.h's estimator_model).

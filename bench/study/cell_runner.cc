@@ -100,13 +100,6 @@ struct TrueStateRun {
   const std::vector<Estimate<N>>* truth;
 };
 
-template <int N>
-Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) {
-  Estimate<N> x;
-  if (spec.initial_estimate == "measured") x.q = first.y;
-  return x;
-}
-
 /// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
 /// estimators' model only, not on the plant, so the plants of one model family
 /// (bench/registry/plant_registry.h) share its instantiations.
@@ -120,7 +113,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         const std::vector<Sample<N>>& samples = *run.samples;
         std::vector<Estimate<N>>& estimates = workspace.buffers<TypedBuffers<N>>().estimates;
         estimates.resize(samples.size());
-        e.reset(initial_estimate(spec, samples.front()));
+        e.reset(initial_estimate_of<N>(spec, samples.front().y));
         const auto start = Clock::now();
         for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
@@ -178,8 +171,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       } else {
         cell.estimators.push_back(std::visit(
             [&](auto& e) {
-              Estimate<N> xhat0;
-              if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
+              const Estimate<N> xhat0 = initial_estimate_of<N>(spec, x0.q);  // y(0) = q(0) before any noise
               const auto start = Clock::now();
               SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
