@@ -1,34 +1,133 @@
 #pragma once
-// An input disturbance Δ(t) added to the controller's torque on every joint, unknown to the
-// observers: τ_applied = u + Δ(t) with Δ(t) = b + a sin(ω t). In the paper's model (2) it is part
-// of the uncertainty ξ, so it enters the bound f+ of condition (5) through |Δ| / M.
-// The sampling loop evaluates Δ at each sample instant and holds it with the input (zero-order
-// hold), so the truth sees a piecewise-constant Δ at the sampling rate.
+// An input disturbance Δ(t), unknown to the observers, added to the controller's input in the
+// truth only. On each joint j, Δ_j(t) is a sum of terms
+//   constant c;  sinusoid a sin(ω t + φ);  step h·[t ≥ t0];  ramp s·(t − t0)·[t ≥ t0],
+// and it enters as a force/torque (τ_applied = u + Δ) or as an acceleration
+// (τ_applied = u + M(q) Δ, so q̈ changes by Δ wherever the plant is). In the paper's model (2) it is
+// part of the uncertainty ξ, so it enters the bound f+ of condition (5).
+// The sampling loop evaluates Δ (and M(q)) at each sample instant and holds it with the input
+// (zero-order hold), so the truth sees a piecewise-constant Δ at the sampling rate.
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "estimators/parameter_checks.h"
+#include "plants/mechanical_plant.h"
 
 namespace stobench {
 
-struct InputDisturbance {
-  double bias = 0.0;       ///< b
-  double amplitude = 0.0;  ///< a
-  double frequency = 0.0;  ///< ω [rad/s]
+struct DisturbanceTerm {
+  enum class Kind { kConstant, kSinusoid, kStep, kRamp };
+  Kind kind = Kind::kConstant;
+  double amplitude = 0.0;  ///< constant: c; sinusoid: a; step: h; ramp: s (per second)
+  double frequency = 0.0;  ///< sinusoid: ω [rad/s]
+  double phase = 0.0;      ///< sinusoid: φ [rad]
+  double time = 0.0;       ///< step and ramp: t0 [s]
 
-  void validate() const {
-    require_finite(bias, "disturbance.bias");
-    require_non_negative(amplitude, "disturbance.amplitude");
-    require_finite(frequency, "disturbance.frequency");
+  static DisturbanceTerm constant(double c) { return {.kind = Kind::kConstant, .amplitude = c}; }
+  static DisturbanceTerm sinusoid(double a, double omega, double phi = 0.0) {
+    return {.kind = Kind::kSinusoid, .amplitude = a, .frequency = omega, .phase = phi};
+  }
+  static DisturbanceTerm step(double h, double t0) { return {.kind = Kind::kStep, .amplitude = h, .time = t0}; }
+  static DisturbanceTerm ramp(double s, double t0) { return {.kind = Kind::kRamp, .amplitude = s, .time = t0}; }
+
+  double operator()(double t) const {
+    switch (kind) {
+      case Kind::kSinusoid:
+        return amplitude * std::sin(frequency * t + phase);
+      case Kind::kStep:
+        return t >= time ? amplitude : 0.0;
+      case Kind::kRamp:
+        return t >= time ? amplitude * (t - time) : 0.0;
+      case Kind::kConstant:
+        break;
+    }
+    return amplitude;
   }
 
-  double operator()(double t) const { return bias + amplitude * std::sin(frequency * t); }
+  void validate() const {
+    require_finite(amplitude, "disturbance term amplitude");
+    require_finite(frequency, "disturbance term frequency");
+    require_finite(phase, "disturbance term phase");
+    require_finite(time, "disturbance term time");
+  }
 
-  /// sup |Δ(t)|, for the bound f+.
-  double bound() const { return std::abs(bias) + amplitude; }
+  nlohmann::json describe() const {
+    switch (kind) {
+      case Kind::kSinusoid:
+        return {{"kind", "sinusoid"}, {"amplitude", amplitude}, {"frequency", frequency}, {"phase", phase}};
+      case Kind::kStep:
+        return {{"kind", "step"}, {"height", amplitude}, {"time", time}};
+      case Kind::kRamp:
+        return {{"kind", "ramp"}, {"slope", amplitude}, {"time", time}};
+      case Kind::kConstant:
+        break;
+    }
+    return {{"kind", "constant"}, {"value", amplitude}};
+  }
+};
 
-  nlohmann::json describe() const { return {{"bias", bias}, {"amplitude", amplitude}, {"frequency", frequency}}; }
+/// Δ_j(t) of one joint: the sum of its terms, entering as a force/torque or as an acceleration.
+struct JointDisturbance {
+  std::vector<DisturbanceTerm> terms;
+  bool as_acceleration = false;
+
+  double operator()(double t) const {
+    double sum = 0.0;
+    for (const DisturbanceTerm& term : terms) sum += term(t);
+    return sum;
+  }
+
+  nlohmann::json describe() const {
+    nlohmann::json list = nlohmann::json::array();
+    for (const DisturbanceTerm& term : terms) list.push_back(term.describe());
+    return {{"enters_as", as_acceleration ? "acceleration" : "force"}, {"terms", list}};
+  }
+};
+
+struct InputDisturbance {
+  /// None when empty; one entry: the same on every joint; otherwise one per joint.
+  std::vector<JointDisturbance> joints;
+
+  void validate() const {
+    for (const JointDisturbance& d : joints) {
+      for (const DisturbanceTerm& term : d.terms) term.validate();
+    }
+  }
+
+  /// The force/torque added to the plant's input at time t in position q.
+  template <MechanicalPlant Plant>
+  Vec<Plant::kDim> force(const Plant& plant, double t, const Vec<Plant::kDim>& q) const {
+    constexpr int N = Plant::kDim;
+    Vec<N> force = Vec<N>::Zero();
+    if (joints.empty()) return force;
+    if (joints.size() != 1 && joints.size() != static_cast<std::size_t>(N)) joint_count_error(N);
+    Vec<N> acceleration = Vec<N>::Zero();
+    bool any_acceleration = false;
+    for (int j = 0; j < N; ++j) {
+      const JointDisturbance& d = joints[joints.size() == 1 ? 0 : static_cast<std::size_t>(j)];
+      (d.as_acceleration ? acceleration : force)[j] = d(t);
+      any_acceleration = any_acceleration || d.as_acceleration;
+    }
+    if (any_acceleration) force += mass_matrix(plant, q) * acceleration;
+    return force;
+  }
+
+  nlohmann::json describe() const {
+    nlohmann::json list = nlohmann::json::array();
+    for (const JointDisturbance& d : joints) list.push_back(d.describe());
+    return list;
+  }
+
+ private:
+  // Out of line: g++ 12 sees a false array bound in the message's concatenation inlined into force().
+  [[noreturn, gnu::noinline]] void joint_count_error(int n) const {
+    throw std::invalid_argument("disturbance: expected one joint's terms or " + std::to_string(n) + ", got " +
+                                std::to_string(joints.size()));
+  }
 };
 
 }  // namespace stobench

@@ -8,7 +8,8 @@
 //     sampling instants (the samples keep their nominal times t_k = k δ; the truth is recorded
 //     at the actual instants t'_k);
 //   - an input disturbance Δ(t) (input_disturbance.h) added to u in the truth only:
-//     the plant receives u_k + Δ(t'_k) over [t'_k, t'_{k+1}), the samples record u_k.
+//     the plant receives u_k + Δ(t'_k) (or u_k + M(q(t'_k)) Δ(t'_k) for an acceleration) over
+//     [t'_k, t'_{k+1}), the samples record u_k.
 // Model mismatch belongs to the estimators' nominal model (nominal_model.h), not to sampling.
 //
 // The controller is fed either the true state (as in the paper's example, so every estimator
@@ -94,7 +95,7 @@ SampledRun<Plant::kDim> sample_closed_loop(const Plant& plant, const Controller&
       const double next = static_cast<double>(k + 1) * options.delta + sensor.next_jitter(options.delta);
       // Without jitter the interval is exactly δ (not a difference of rounded instants).
       const double interval = options.sensor.jitter_fraction > 0.0 ? next - instant : options.delta;
-      truth.advance(interval, u + Vec<N>::Constant(options.disturbance(instant)));
+      truth.advance(interval, u + options.disturbance.force(plant, instant, x.q));
       instant = next;
     }
   }

@@ -140,13 +140,58 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   return validated_at(s, path);
 }
 
-/// "disturbance": Δ(t) = bias + amplitude sin(frequency t) (input_disturbance.h).
-InputDisturbance read_disturbance(const nlohmann::json& j, const std::string& path) {
+/// One term of a disturbance: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
+DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
   JsonObjectReader r(j, path);
-  InputDisturbance d{.bias = r.number("bias", 0.0),
-                     .amplitude = r.non_negative_number("amplitude", 0.0),
-                     .frequency = r.number("frequency", 0.0)};
+  const std::string kind = r.choice("kind", {"constant", "sinusoid", "step", "ramp"}, "");
+  DisturbanceTerm term;
+  if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
+  if (kind == "sinusoid") {
+    term = DisturbanceTerm::sinusoid(r.number("amplitude"), r.number("frequency"), r.number("phase", 0.0));
+  }
+  if (kind == "step") term = DisturbanceTerm::step(r.number("height"), r.number("time"));
+  if (kind == "ramp") term = DisturbanceTerm::ramp(r.number("slope"), r.number("time", 0.0));
   r.finish();
+  return term;
+}
+
+/// One joint's disturbance: {"enters_as": "force" | "acceleration", "terms": [...]}, or the first form,
+/// {"bias": b, "amplitude": a, "frequency": ω}: Δ(t) = b + a sin(ω t) as a force.
+JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  JointDisturbance d;
+  if (!r.has("terms") && !r.has("enters_as")) {
+    d.terms = {DisturbanceTerm::constant(r.number("bias", 0.0)),
+               DisturbanceTerm::sinusoid(r.non_negative_number("amplitude", 0.0), r.number("frequency", 0.0))};
+    r.finish();
+    return d;
+  }
+  d.as_acceleration = r.choice("enters_as", {"force", "acceleration"}, "force") == "acceleration";
+  const nlohmann::json& terms = r.required("terms");
+  if (!terms.is_array()) {
+    throw JsonInputError(r.child_path("terms"),
+                         "expected an array of terms, e.g. [{\"kind\": \"sinusoid\", \"amplitude\": 0.5, "
+                         "\"frequency\": 2}], got " +
+                             json_snippet(terms));
+  }
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    d.terms.push_back(read_disturbance_term(terms[i], r.child_path("terms") + "[" + std::to_string(i) + "]"));
+  }
+  r.finish();
+  return d;
+}
+
+/// "disturbance": one joint's disturbance (every joint), or an array of one per joint (input_disturbance.h).
+InputDisturbance read_disturbance(const nlohmann::json& j, const std::string& path) {
+  InputDisturbance d;
+  if (j.is_array()) {
+    if (j.empty()) throw JsonInputError(path, "expected one disturbance per joint, got an empty array");
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      d.joints.push_back(read_joint_disturbance(j[i], path + "[" + std::to_string(i) + "]"));
+    }
+  } else {
+    d.joints.push_back(read_joint_disturbance(j, path));
+  }
   return validated_at(d, path);
 }
 
@@ -222,8 +267,9 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   if (const nlohmann::json* m = top.optional("measurement")) {
     c.sampling.sensor = read_sensor(*m, top.child_path("measurement"));
   }
+  c.disturbance_path = top.child_path("disturbance");
   if (const nlohmann::json* d = top.optional("disturbance")) {
-    c.sampling.disturbance = read_disturbance(*d, top.child_path("disturbance"));
+    c.sampling.disturbance = read_disturbance(*d, c.disturbance_path);
   }
   try {
     c.sampling.validate();
@@ -297,6 +343,12 @@ void check_case(const CaseSpec& spec) {
     constexpr int N = Plant::kDim;
     make_controller(spec.controller, spec.controller_path, plant);
     initial_state<N>(spec);
+    const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
+    if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
+      throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +
+                                                      std::to_string(N) + " (one per joint), got " +
+                                                      std::to_string(disturbed_joints));
+    }
     for (const EstimatorSpec& e : spec.estimators) {
       make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
       initial_estimate_of<N>(e, Vec<N>::Zero());

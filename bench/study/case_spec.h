@@ -46,6 +46,7 @@ struct CaseSpec {
   ControllerFeedback feedback = ControllerFeedback::kTrueState;
   SamplingOptions sampling;  ///< with the "measurement" (sensor) and "disturbance" sections; the sensor's
                              ///< seed is the cell's (run_cell)
+  std::string disturbance_path;
   std::vector<EstimatorSpec> estimators;
   double position_band = 1e-6;
   double velocity_band = 5e-3;

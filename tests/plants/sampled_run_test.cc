@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "plants/mass_spring.h"
 #include "plants/open_loop_inputs.h"
@@ -75,11 +76,42 @@ TEST(SampledRun, JitteredInstantsAreWithinTheirBoundAndTheTruthIsTakenThere) {
 TEST(SampledRun, InputDisturbanceReachesThePlantButNotTheSamples) {
   // A bias b = 0.25 on u = 1: q(t) = (1 + b) t² / 2 exactly; the samples record u = 1.
   SamplingOptions options{.delta = 1e-2, .duration = 1.0};
-  options.disturbance.bias = 0.25;
+  options.disturbance.joints = {{.terms = {DisturbanceTerm::constant(0.25)}}};
   const SampledRun<1> run = simulate_sampled(kFreeMass, StepInput<1>{}, Estimate<1>{}, options);
   const double t = run.samples.back().t;
   EXPECT_NEAR(run.truth.back().q[0], 1.25 * t * t / 2, 1e-12);
   EXPECT_EQ(run.samples.back().u[0], 1.0);
+}
+
+TEST(SampledRun, DisturbanceTermsAddUpAndEnterAsForceOrAcceleration) {
+  // Δ(t) = 0.5 sin 2t + 0.5 cos 2t + 0.2 + 0.3 [t ≥ 0.505] + 0.4 (t − 0.255) [t ≥ 0.255], held at
+  // t_k = k δ (t0 between samples, so no tie), on a free mass m = 2: q̈ = a_k = Δ(t_k) / m as a force,
+  // Δ(t_k) as an acceleration, over [t_k, t_{k+1}). So v_{k+1} = v_k + δ a_k and
+  // q_{k+1} = q_k + δ v_k + δ² a_k / 2 exactly; RK4 is exact on these quadratics, 1e-12 is rounding.
+  const double delta = 0.01, mass = 2.0;
+  const MassSpring free_mass{.mass = mass};
+  auto delta_at = [](double t) {
+    return 0.5 * std::sin(2 * t) + 0.5 * std::cos(2 * t) + 0.2 + (t >= 0.505 ? 0.3 : 0.0) +
+           (t >= 0.255 ? 0.4 * (t - 0.255) : 0.0);
+  };
+  for (const bool as_acceleration : {false, true}) {
+    SamplingOptions options{.delta = delta, .duration = 1.0};
+    options.disturbance.joints = {
+        {.terms = {DisturbanceTerm::sinusoid(0.5, 2.0), DisturbanceTerm::sinusoid(0.5, 2.0, std::numbers::pi / 2),
+                   DisturbanceTerm::constant(0.2), DisturbanceTerm::step(0.3, 0.505),
+                   DisturbanceTerm::ramp(0.4, 0.255)},
+         .as_acceleration = as_acceleration}};
+    const SampledRun<1> run = simulate_sampled(free_mass, StepInput<1>{.amplitude = 0.0}, Estimate<1>{}, options);
+    double q = 0.0, v = 0.0;
+    for (std::size_t k = 0; k < run.samples.size(); ++k) {
+      ASSERT_NEAR(run.truth[k].q[0], q, 1e-12) << "k = " << k << (as_acceleration ? ", acceleration" : ", force");
+      ASSERT_NEAR(run.truth[k].qdot[0], v, 1e-12) << "k = " << k;
+      EXPECT_EQ(run.samples[k].u[0], 0.0);  // the samples record the controller's input only
+      const double a = delta_at(static_cast<double>(k) * delta) / (as_acceleration ? 1.0 : mass);
+      q += delta * v + delta * delta * a / 2;
+      v += delta * a;
+    }
+  }
 }
 
 TEST(SampledRun, SameSeedSameNoisySamples) {
