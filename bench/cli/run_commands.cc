@@ -17,6 +17,7 @@
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
+#include "bench/study/table_columns.h"
 #include "bench/study/table_report.h"
 #include "bench/tuning/gain_tuner.h"
 
@@ -38,11 +39,14 @@ std::string markdown_path_beside(const std::string& table_path) {
   return std::filesystem::path(table_path).replace_extension(".md").string();
 }
 
-/// Writes the Markdown of the table at table_path beside it, as `report` renders it; returns its path.
-std::string write_markdown_beside(const std::string& table_path) {
+/// Writes the Markdown of the table at table_path beside it, as `report` renders it, and says so, with the
+/// table's warnings (rows that never converged).
+void write_markdown_beside(const std::string& table_path, const char* indent) {
   const std::string markdown_path = markdown_path_beside(table_path);
-  write_file_atomically(markdown_path, table_markdown(load_table(table_path)));
-  return markdown_path;
+  const nlohmann::json table = load_table(table_path);
+  write_file_atomically(markdown_path, table_markdown(table));
+  std::printf("%swrote %s and %s\n", indent, table_path.c_str(), markdown_path.c_str());
+  for (const std::string& w : convergence_warnings(table)) std::printf("%swarning: %s\n", indent, w.c_str());
 }
 
 void run(const RunOptions& o) {
@@ -72,7 +76,7 @@ void run(const RunOptions& o) {
     std::printf("  this shard is done; when every shard is, join them with: stobench merge DIRS... --out table.json\n");
     return;
   }
-  std::printf("  wrote %s and %s\n", outcome.table_path.c_str(), write_markdown_beside(outcome.table_path).c_str());
+  write_markdown_beside(outcome.table_path, "  ");
 }
 
 void merge_shards(const std::vector<std::string>& shard_dirs, const std::string& table_path) {
@@ -81,7 +85,7 @@ void merge_shards(const std::vector<std::string>& shard_dirs, const std::string&
                                 ": give the table a .json name; its Markdown goes beside it as .md");
   }
   merge_studies(shard_dirs, table_path);
-  std::printf("wrote %s and %s\n", table_path.c_str(), write_markdown_beside(table_path).c_str());
+  write_markdown_beside(table_path, "");
 }
 
 void print_catalogue(const char* title, const std::vector<std::pair<std::string, std::string>>& entries) {

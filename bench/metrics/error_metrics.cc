@@ -60,6 +60,20 @@ double max_error_from(std::span<const double> t, std::span<const double> abs_err
   return m;
 }
 
+WindowErrors window_errors(std::span<const double> t, std::span<const double> abs_error, double t0, double t1) {
+  require_signal(t, abs_error);
+  double sum_of_squares = 0.0, max = 0.0;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < t0 || t[k] > t1) continue;
+    sum_of_squares += abs_error[k] * abs_error[k];
+    max = std::max(max, abs_error[k]);
+    ++count;
+  }
+  if (count == 0) return {kNaN, kNaN};
+  return {std::sqrt(sum_of_squares / static_cast<double>(count)), max};
+}
+
 nlohmann::json to_json(const ErrorMetrics& m) {
   return {{"band", m.band},
           {"min_dwell", m.min_dwell},

@@ -23,6 +23,15 @@ struct ErrorMetrics {
 ErrorMetrics compute_error_metrics(std::span<const double> t, std::span<const double> abs_error, double band,
                                    double min_dwell = 0.0);
 
+/// RMS and max of |e| over the samples with t0 <= t <= t1: defined whether or not the error converges.
+struct WindowErrors {
+  double rms = 0.0;
+  double max = 0.0;
+};
+
+/// The WindowErrors of the samples in [t0, t1] (NaN when there are none).
+WindowErrors window_errors(std::span<const double> t, std::span<const double> abs_error, double t0, double t1);
+
 /// max |e| over the samples with t >= t_from (NaN when there are none).
 double max_error_from(std::span<const double> t, std::span<const double> abs_error, double t_from);
 

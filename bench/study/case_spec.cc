@@ -225,6 +225,17 @@ InitialEstimateSpec read_initial_estimate(JsonObjectReader& e) {
   return s;
 }
 
+/// "window": [t0, t1] with 0 <= t0 < t1 <= duration.
+std::pair<double, double> read_window(JsonObjectReader& metrics, double duration) {
+  const std::string path = metrics.child_path("window");
+  const std::vector<double> w = metrics.numbers("window", 2);
+  if (!(w[0] >= 0.0 && w[0] < w[1] && w[1] <= duration)) {
+    throw JsonInputError(path, "expected [t0, t1] with 0 <= t0 < t1 <= the duration " + describe_value(duration) +
+                                   ", got [" + describe_value(w[0]) + ", " + describe_value(w[1]) + "]");
+  }
+  return {w[0], w[1]};
+}
+
 }  // namespace
 
 CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
@@ -292,6 +303,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
       }
       c.accuracy_window_start = start;
     }
+    if (metrics.has("window")) c.window = read_window(metrics, c.sampling.duration);
     metrics.finish();
   }
 

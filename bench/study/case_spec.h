@@ -53,6 +53,8 @@ struct CaseSpec {
   double min_dwell = 0.0;  ///< converged = in the band for at least this long at the end; default 10 % of the run
   /// When set, every outcome also has its max errors over [this, duration] (bench/study/cell_runner.h).
   std::optional<double> accuracy_window_start;
+  /// metrics.window [t0, t1]: every outcome also has the RMS and max of e1, e2 over it, converged or not.
+  std::optional<std::pair<double, double>> window;
 };
 
 /// Reads one grid point's scenario (no "sweep"); errors are JsonInputErrors with their paths.

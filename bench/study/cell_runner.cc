@@ -33,6 +33,7 @@ EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, 
                             .rms_after_convergence = kNaN};
   }
   if (c.accuracy_window_start) out.max_position_error_in_window = out.max_velocity_error_in_window = kNaN;
+  if (c.window) out.position_in_window = out.velocity_in_window = WindowErrors{kNaN, kNaN};
   out.chattering = kNaN;
   out.steps = static_cast<long>(steps);
   out.ns_per_step = elapsed_ns / static_cast<double>(steps);
@@ -201,6 +202,10 @@ void set_error_metrics(const CaseSpec& c, std::span<const double> t, std::span<c
     out.max_position_error_in_window = max_error_from(t, e1, *c.accuracy_window_start);
     out.max_velocity_error_in_window = max_error_from(t, e2, *c.accuracy_window_start);
   }
+  if (c.window) {
+    out.position_in_window = window_errors(t, e1, c.window->first, c.window->second);
+    out.velocity_in_window = window_errors(t, e2, c.window->first, c.window->second);
+  }
 }
 
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
@@ -270,6 +275,10 @@ nlohmann::json to_json(const CellResult& cell) {
       o["max_position_error_in_window"] = number_or_null(*e.max_position_error_in_window);
     if (e.max_velocity_error_in_window)
       o["max_velocity_error_in_window"] = number_or_null(*e.max_velocity_error_in_window);
+    for (auto [key, field] : {std::pair{"position_in_window", &e.position_in_window},
+                              std::pair{"velocity_in_window", &e.velocity_in_window}}) {
+      if (*field) o[key] = {{"rms", number_or_null((*field)->rms)}, {"max", number_or_null((*field)->max)}};
+    }
     estimators.push_back(std::move(o));
   }
   return {{"grid_index", cell.grid_index},
@@ -300,6 +309,14 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     for (auto [key, field] : {std::pair{"max_position_error_in_window", &o.max_position_error_in_window},
                               std::pair{"max_velocity_error_in_window", &o.max_velocity_error_in_window}}) {
       if (const nlohmann::json* v = e.optional(key)) *field = number_or_nan(*v, e.child_path(key));
+    }
+    for (auto [key, field] : {std::pair{"position_in_window", &o.position_in_window},
+                              std::pair{"velocity_in_window", &o.velocity_in_window}}) {
+      if (const nlohmann::json* v = e.optional(key)) {
+        JsonObjectReader w(*v, e.child_path(key));
+        *field = WindowErrors{magnitude_or_nan(w, "rms"), magnitude_or_nan(w, "max")};
+        w.finish();
+      }
     }
     o.steps = e.integer("steps", 0, 0, 1L << 40);
     o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);

@@ -26,6 +26,9 @@ struct EstimatorOutcome {
   /// sets that start; NaN when diverged.
   std::optional<double> max_position_error_in_window;
   std::optional<double> max_velocity_error_in_window;
+  /// RMS and max of e1, e2 over CaseSpec::window, when the case sets it; NaN when diverged.
+  std::optional<WindowErrors> position_in_window;
+  std::optional<WindowErrors> velocity_in_window;
   /// Total variation of q̂̇ over that of q̇, from the velocity convergence time on (the whole run
   /// if it never converged): 1 is a smooth estimate, larger values are chattering.
   double chattering = 0.0;

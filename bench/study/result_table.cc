@@ -14,6 +14,8 @@
 namespace stobench {
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 const CellResult& cell_at(const std::vector<const CellResult*>& index, const Scenario& s, int g, int r) {
   const CellResult* c = index[static_cast<std::size_t>(g) * s.seed_count + r];
   if (!c)
@@ -44,16 +46,28 @@ nlohmann::json summary_over(const Scenario& s, const std::vector<const CellResul
 }
 
 nlohmann::json metric_summaries(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e,
-                                ErrorMetrics EstimatorOutcome::*which) {
+                                ErrorMetrics EstimatorOutcome::*which,
+                                std::optional<WindowErrors> EstimatorOutcome::*in_window) {
   const auto field = [&](auto get) {
     return summary_over(s, index, g, e, [&](const EstimatorOutcome& o) { return get(o.*which); });
   };
-  return {{"convergence_time", field([](const ErrorMetrics& m) {
-             return m.convergence_time ? *m.convergence_time : std::numeric_limits<double>::quiet_NaN();
-           })},
-          {"peak", field([](const ErrorMetrics& m) { return m.peak; })},
-          {"rms_after_convergence", field([](const ErrorMetrics& m) { return m.rms_after_convergence; })},
-          {"max_after_convergence", field([](const ErrorMetrics& m) { return m.max_after_convergence; })}};
+  nlohmann::json j = {{"convergence_time", field([](const ErrorMetrics& m) {
+                         return m.convergence_time ? *m.convergence_time : std::numeric_limits<double>::quiet_NaN();
+                       })},
+                      {"peak", field([](const ErrorMetrics& m) { return m.peak; })},
+                      {"rms_after_convergence", field([](const ErrorMetrics& m) { return m.rms_after_convergence; })},
+                      {"max_after_convergence", field([](const ErrorMetrics& m) { return m.max_after_convergence; })}};
+  // Only in the rows of a study with a metrics.window, so the other tables stay as they were.
+  if (cell_at(index, s, g, 0).estimators.at(e).*in_window) {
+    const auto window_field = [&](double WindowErrors::*get) {
+      return summary_over(s, index, g, e, [&](const EstimatorOutcome& o) {
+        return (o.*in_window).value_or(WindowErrors{kNaN, kNaN}).*get;
+      });
+    };
+    j["rms_in_window"] = window_field(&WindowErrors::rms);
+    j["max_in_window"] = window_field(&WindowErrors::max);
+  }
+  return j;
 }
 
 nlohmann::json grid_parameters(const GridPoint& p) {
@@ -82,12 +96,15 @@ nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cell
            {"estimator", s.estimator_labels[e]},
            {"runs", s.seed_count},
            {"converged_fraction", static_cast<double>(converged) / s.seed_count},
+           {"velocity_band", cell_at(index, s, g, 0).estimators.at(e).velocity.band},
            {"diverged_runs", diverged},
            {"rejected_measurements",
             summary_over(s, index, g, e,
                          [](const EstimatorOutcome& o) { return static_cast<double>(o.rejected_measurements); })},
-           {"velocity", metric_summaries(s, index, g, e, &EstimatorOutcome::velocity)},
-           {"position", metric_summaries(s, index, g, e, &EstimatorOutcome::position)},
+           {"velocity",
+            metric_summaries(s, index, g, e, &EstimatorOutcome::velocity, &EstimatorOutcome::velocity_in_window)},
+           {"position",
+            metric_summaries(s, index, g, e, &EstimatorOutcome::position, &EstimatorOutcome::position_in_window)},
            {"chattering", summary_over(s, index, g, e, [](const EstimatorOutcome& o) { return o.chattering; })}});
     }
   }
@@ -148,6 +165,9 @@ void check_error_summaries(const nlohmann::json& j, const std::string& path) {
   for (const char* metric : {"convergence_time", "peak", "rms_after_convergence", "max_after_convergence"}) {
     check_summary(r.required(metric), r.child_path(metric));
   }
+  for (const char* metric : {"rms_in_window", "max_in_window"}) {
+    if (const nlohmann::json* v = r.optional(metric)) check_summary(*v, r.child_path(metric));
+  }
   r.finish();
 }
 
@@ -179,6 +199,7 @@ nlohmann::json check_table(nlohmann::json table, const std::string& source_name)
     const double fraction = row.number("converged_fraction");
     if (fraction < 0 || fraction > 1)
       throw JsonInputError(row.child_path("converged_fraction"), "expected a number in [0, 1]");
+    if (row.has("velocity_band")) row.positive_number("velocity_band");
     row.integer("diverged_runs", 0, 1L << 40);
     check_summary(row.required("rejected_measurements"), row.child_path("rejected_measurements"));
     check_error_summaries(row.required("velocity"), row.child_path("velocity"));
@@ -201,13 +222,20 @@ std::string table_markdown(const nlohmann::json& table) {
   const std::vector<TableColumn> columns = table_columns(table);
   const std::string unit_of_position = position_unit(table);
   bool any_rejected = false;
-  for (const TableColumn& c : columns) any_rejected = any_rejected || c.quantity == Quantity::kCount;
+  bool any_window = false;
+  for (const TableColumn& c : columns) {
+    any_rejected = any_rejected || c.quantity == Quantity::kCount;
+    any_window = any_window || c.metric == "rms_in_window";
+  }
   std::ostringstream out;
   out << "# " << table.at("study").get<std::string>() << "\n\n";
   out << "Medians over " << table.at("seeds").at("count") << " seed(s), of the runs that did not diverge; "
       << "e2 = velocity error, e1 = position error; t_conv = velocity convergence time; chattering = TV(x̂2)/TV(x2) "
-      << "after convergence" << (any_rejected ? "; rejected = samples refused as NaN, Inf or out of range" : "")
-      << ".\n";
+      << "after convergence" << (any_window ? "; win = over the scenario's metrics.window, converged or not" : "")
+      << (any_rejected ? "; rejected = samples refused as NaN, Inf or out of range" : "") << ".\n";
+  const std::vector<std::string> warnings = convergence_warnings(table);
+  if (!warnings.empty()) out << "\n";
+  for (const std::string& w : warnings) out << "> **Warning:** " << w << "\n";
   int current_grid = -1;
   for (const nlohmann::json& row : table.at("rows")) {
     const int g = row.at("grid_index").get<int>();

@@ -38,6 +38,15 @@ std::vector<TableColumn> table_columns(const nlohmann::json& table) {
       {"RMS e1", "RMS $e_1$", "rms_e1", "position", "rms_after_convergence", Quantity::kPosition, "%.3g"},
       {"max e1", "max $e_1$", "max_e1", "position", "max_after_convergence", Quantity::kPosition, "%.3g"},
       {"chattering", "chattering", "chattering", "", "chattering", Quantity::kRatio, "%.3g"}};
+  // The window's columns appear only in studies with a metrics.window.
+  if (!table.at("rows").empty() && table.at("rows")[0].at("velocity").contains("rms_in_window")) {
+    columns.insert(
+        columns.end() - 1,
+        {{"RMS e2 win", "RMS $e_2$ win", "rms_e2_window", "velocity", "rms_in_window", Quantity::kVelocity, "%.3g"},
+         {"max e2 win", "max $e_2$ win", "max_e2_window", "velocity", "max_in_window", Quantity::kVelocity, "%.3g"},
+         {"RMS e1 win", "RMS $e_1$ win", "rms_e1_window", "position", "rms_in_window", Quantity::kPosition, "%.3g"},
+         {"max e1 win", "max $e_1$ win", "max_e1_window", "position", "max_in_window", Quantity::kPosition, "%.3g"}});
+  }
   // The column of rejected samples appears only in studies whose sensor had faults.
   for (const nlohmann::json& row : table.at("rows")) {
     const nlohmann::json& mean = row.at("rejected_measurements").at("mean");
@@ -94,6 +103,24 @@ std::string converged_text(const nlohmann::json& row) {
     std::snprintf(text, sizeof text, "%.0f %%", percent);
   }
   return text;
+}
+
+std::vector<std::string> convergence_warnings(const nlohmann::json& table) {
+  std::vector<std::string> warnings;
+  const std::string unit = column_unit(TableColumn{"", "", "", "", "", Quantity::kVelocity, ""}, position_unit(table));
+  for (const nlohmann::json& row : table.at("rows")) {
+    const long runs = row.at("runs").get<long>();
+    if (row.at("converged_fraction").get<double>() > 0.0 || row.at("diverged_runs").get<long>() == runs) continue;
+    std::string band = "its velocity band";
+    if (row.contains("velocity_band")) {
+      band = "the velocity band " + nlohmann::json(row.at("velocity_band")).dump() + (unit.empty() ? "" : " " + unit);
+    }
+    warnings.push_back(row.at("estimator").get<std::string>() + " (grid point " +
+                       std::to_string(row.at("grid_index").get<int>()) + ") converged in 0 % of " +
+                       std::to_string(runs) + " runs: its velocity error never stayed within " + band +
+                       "; widen metrics.velocity_band to the noise's scale, or compare metrics.window's errors");
+  }
+  return warnings;
 }
 
 std::vector<GridValue> grid_values(const nlohmann::json& table, const nlohmann::json& row) {

@@ -46,6 +46,10 @@ std::string with_unit(const std::string& name, const std::string& unit);
 /// FIELD of SUMMARY printed with FORMAT, or "–" if it is null (no run gave a value).
 std::string format_statistic(const nlohmann::json& summary, const char* field, const char* format);
 
+/// One line per row that converged in 0 % of its runs, naming the estimator, the grid point and the
+/// velocity band it never entered, and what to change.
+std::vector<std::string> convergence_warnings(const nlohmann::json& table);
+
 /// "100 %", "90 % (1 of 10 diverged)" or "diverged".
 std::string converged_text(const nlohmann::json& row);
 

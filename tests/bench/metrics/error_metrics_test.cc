@@ -65,6 +65,22 @@ TEST(ErrorMetrics, NaNCountsAsOutsideTheBand) {
   EXPECT_EQ(*m.convergence_time, 3.0);
 }
 
+TEST(ErrorMetrics, WindowErrorsOfARampAreItsClosedForm) {
+  // |e(t_k)| = t_k = k / 100 for k = 0..100; the window [0.195, 0.505] holds k = 20..50 (its ends fall
+  // between samples, so no tie): RMS = 0.01 √(Σ k² / 31) with Σ_{20}^{50} k² = 40455, max = 0.5.
+  std::vector<double> t, e;
+  for (int k = 0; k <= 100; ++k) {
+    t.push_back(k / 100.0);
+    e.push_back(k / 100.0);
+  }
+  const WindowErrors w = window_errors(t, e, 0.195, 0.505);
+  EXPECT_NEAR(w.rms, 0.01 * std::sqrt(40455.0 / 31.0), 1e-15);
+  EXPECT_DOUBLE_EQ(w.max, 0.5);
+  // A signal that never enters any band still has its window errors; an empty window has none.
+  EXPECT_DOUBLE_EQ(window_errors(t, std::vector<double>(t.size(), 3.0), 0.0, 1.0).rms, 3.0);
+  EXPECT_TRUE(std::isnan(window_errors(t, e, 0.001, 0.009).rms));
+}
+
 TEST(ErrorMetrics, RejectsBadInput) {
   const std::vector<double> t = times(3, 1.0), e = {1, 2};
   EXPECT_THROW(compute_error_metrics(t, e, 1.0), std::invalid_argument);
