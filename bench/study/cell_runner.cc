@@ -263,6 +263,7 @@ nlohmann::json to_json(const CellResult& cell) {
   nlohmann::json estimators = nlohmann::json::array();
   for (const EstimatorOutcome& e : cell.estimators) {
     nlohmann::json o = {{"label", e.label},
+                        {"params", e.params},
                         {"position", to_json(e.position)},
                         {"velocity", to_json(e.velocity)},
                         {"chattering", number_or_null(e.chattering)},
@@ -303,6 +304,13 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     JsonObjectReader e(list[i], r.child_path("estimators") + "[" + std::to_string(i) + "]");
     EstimatorOutcome o;
     o.label = e.string("label");
+    if (const nlohmann::json* p = e.optional("params")) {
+      if (!p->is_object() && !p->is_null()) {
+        throw JsonInputError(e.child_path("params"),
+                             "expected the estimator's parameters as an object, got " + json_snippet(*p));
+      }
+      o.params = *p;
+    }
     o.position = metrics_from_json(e.required("position"), e.child_path("position"));
     o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
     o.chattering = magnitude_or_nan(e, "chattering");

@@ -17,8 +17,8 @@ namespace stobench {
 
 struct EstimatorOutcome {
   std::string label;
-  /// The estimator's resolved parameters (its params(): gains, δ, scheme, model); not written to the cell
-  /// files, whose scenario names them.
+  /// The estimator's resolved parameters (its params(): gains, δ, scheme, model), what a rule resolved to;
+  /// in the cell files and in each table row.
   nlohmann::json params;
   ErrorMetrics position;  ///< of max_j |q_j − q̂_j|
   ErrorMetrics velocity;  ///< of max_j |q̇_j − q̂̇_j|

@@ -94,6 +94,7 @@ nlohmann::json table_rows(const Scenario& s, const std::vector<CellResult>& cell
           {{"grid_index", g},
            {"parameters", grid_parameters(s.grid[g])},
            {"estimator", s.estimator_labels[e]},
+           {"estimator_params", cell_at(index, s, g, 0).estimators.at(e).params},
            {"runs", s.seed_count},
            {"converged_fraction", static_cast<double>(converged) / s.seed_count},
            {"velocity_band", cell_at(index, s, g, 0).estimators.at(e).velocity.band},
@@ -195,6 +196,9 @@ nlohmann::json check_table(nlohmann::json table, const std::string& source_name)
                              "expected the number of the swept parameter, got " + json_snippet(value));
     }
     row.string("estimator");
+    if (const nlohmann::json* p = row.optional("estimator_params"); p && !p->is_object() && !p->is_null()) {
+      throw JsonInputError(row.child_path("estimator_params"), "expected the estimator's parameters as an object");
+    }
     row.integer("runs", 1, 1L << 40);
     const double fraction = row.number("converged_fraction");
     if (fraction < 0 || fraction > 1)
