@@ -44,12 +44,15 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
   return terms;
 }
 
-/// The standard deviation of the measurement noise (uniform: b/√3; sinusoid: ε/√2, its RMS).
-double noise_std_of(const MeasurementNoise& n) {
+/// The standard deviation of what the sensor adds to q: its noise (uniform: b/√3; sinusoid: ε/√2, its RMS)
+/// and its quantization, r/√12 (the error of a truncating quantizer, uniform over one count), independent.
+double measurement_std_of(const SensorOptions& s) {
+  const MeasurementNoise& n = s.noise;
   const double random = n.kind == MeasurementNoise::Kind::kGaussian  ? n.scale
                         : n.kind == MeasurementNoise::Kind::kUniform ? n.scale / std::sqrt(3.0)
                                                                      : 0.0;
-  return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude);
+  const double r = s.quantization.resolution;
+  return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude + r * r / 12.0);
 }
 
 /// {"rule": "default", what the scenario knows...}: the estimator's parameters by its tuning rule
@@ -77,7 +80,7 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   }
   ScenarioKnowledge k;
   k.delta = delta;
-  k.noise_std = r.non_negative_number("noise_std", noise_std_of(sampling.sensor.noise));
+  k.noise_std = r.non_negative_number("noise_std", measurement_std_of(sampling.sensor));
   k.f_plus = r.non_negative_number("f_plus", k.f_plus);
   k.acceleration_bound = r.non_negative_number("acceleration_bound", k.acceleration_bound);
   k.initial_position_spread = r.positive_number("initial_position_spread", k.initial_position_spread);
