@@ -114,9 +114,8 @@ long JsonObjectReader::integer(const std::string& key, long fallback, long min_v
   const nlohmann::json* v = optional(key);
   if (!v) return fallback;
   const std::string range = "an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
-  if (!v->is_number_integer() && !(v->is_number_float() && std::floor(v->get<double>()) == v->get<double>())) {
-    throw JsonInputError(child_path(key), expected(range, *v));
-  }
+  // Written as an integer (1, not 1.0), as every integer field of every file must be.
+  if (!v->is_number_integer()) throw JsonInputError(child_path(key), expected(range, *v));
   const double x = v->get<double>();
   if (x < static_cast<double>(min_value) || x > static_cast<double>(max_value)) {
     throw JsonInputError(child_path(key), "expected " + range + ", got " + json_snippet(*v));

@@ -323,6 +323,11 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
     EstimatorSpec spec;
     spec.name = e.string("name");
     spec.label = e.string("label", spec.name);
+    if (spec.label.empty()) {
+      throw JsonInputError(e.child_path("label"),
+                           "empty label; give the estimator a name for its rows, or leave "
+                           "\"label\" out to use its name");
+    }
     spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
     if (spec.params.is_object() && spec.params.contains("rule")) {
       // The scheme's options are not gains: they pass through a rule unchanged.

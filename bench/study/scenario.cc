@@ -214,7 +214,11 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     for (std::size_t a = axes.size(); a-- > 0;) {
       const double v = axes[a].values[rest % axes[a].values.size()];
       rest /= axes[a].values.size();
-      point.scenario[axes[a].pointer] = v;
+      // An integer field stays an integer where the value is whole (a count swept as 1, 2, 4).
+      const bool integer_field =
+          base.at(axes[a].pointer).is_number_integer() && std::floor(v) == v && std::abs(v) < 9.007199254740992e15;
+      point.scenario[axes[a].pointer] =
+          integer_field ? nlohmann::json(static_cast<std::int64_t>(v)) : nlohmann::json(v);
       reversed.emplace_back(axes[a].path, v);
     }
     point.overrides.assign(reversed.rbegin(), reversed.rend());
