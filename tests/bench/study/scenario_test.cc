@@ -4,8 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "bench/io/json_reader.h"
+#include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -169,6 +172,65 @@ TEST(Scenario, EveryExampleInTheRepositoryValidates) {
     ++count;
   }
   EXPECT_GT(count, 0);
+}
+
+TEST(Scenario, IntegerFieldsAreIntegersAndLabelsAreNotEmpty) {
+  auto message = [](const nlohmann::json& scenario) {
+    try {
+      parse_scenario(scenario, "inline");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // 1.0 is refused wherever an integer is expected, as seeds.base always refused it.
+  nlohmann::json j = minimal_scenario();
+  j["measurement"] = {{"delay_samples", 1.0}};
+  EXPECT_NE(message(j).find("$.measurement.delay_samples: expected an integer in [0, 1000000], got a number 1.0"),
+            std::string::npos)
+      << message(j);
+  j = minimal_scenario();
+  j["seeds"] = {{"base", 1}, {"count", 2.0}};
+  EXPECT_NE(message(j).find("$.seeds.count: expected an integer"), std::string::npos) << message(j);
+  j = minimal_scenario();
+  j["sampling"]["truth_min_substeps"] = 4.0;
+  EXPECT_NE(message(j).find("$.sampling.truth_min_substeps: expected an integer"), std::string::npos);
+  // A swept integer field stays an integer at every grid point; a fractional value is refused there.
+  j = minimal_scenario();
+  j["measurement"] = {{"delay_samples", 0}};
+  j["sweep"] = {{"measurement.delay_samples", {0, 1, 2}}};
+  const Scenario swept = parse_scenario(j, "inline");
+  ASSERT_EQ(swept.grid.size(), 3u);
+  EXPECT_TRUE(swept.grid[2].scenario.at("measurement").at("delay_samples").is_number_integer());
+  EXPECT_EQ(swept.grid[2].scenario.at("measurement").at("delay_samples"), 2);
+  j["sweep"] = {{"measurement.delay_samples", {0, 1.5}}};
+  EXPECT_NE(message(j).find("(grid point 1): $.measurement.delay_samples: expected an integer"), std::string::npos)
+      << message(j);
+  // An empty label would be a blank row.
+  j = minimal_scenario();
+  j["estimators"][0]["label"] = "";
+  EXPECT_NE(message(j).find("$.estimators[0].label: empty label"), std::string::npos) << message(j);
+}
+
+TEST(Scenario, TheWorkedExampleOfTheDocsValidatesAndRuns) {
+  std::ifstream in(fs::path(STOBENCH_SOURCE_DIR) / "docs/scenario.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::size_t heading = doc.find("## Worked example: a mass on a spring");
+  ASSERT_NE(heading, std::string::npos);
+  const std::size_t open = doc.find("```json\n", heading) + 8, close = doc.find("```", open);
+  const Scenario s = parse_scenario(nlohmann::json::parse(doc.substr(open, close - open)), "docs/scenario.md");
+  const CellResult cell = run_cell(parse_case(s.grid[0].scenario, "docs/scenario.md"), 0, 0, s.base_seed);
+  ASSERT_EQ(cell.estimators.size(), 3u);
+  for (const EstimatorOutcome& e : cell.estimators) {
+    // What the example's text promises: a velocity band above each estimator's noise floor (so it
+    // converges), and the window's errors for every estimator.
+    EXPECT_FALSE(e.diverged) << e.label;
+    EXPECT_TRUE(e.velocity.convergence_time.has_value()) << e.label;
+    ASSERT_TRUE(e.velocity_in_window.has_value()) << e.label;
+    EXPECT_LT(e.velocity_in_window->rms, 0.2) << e.label;
+  }
 }
 
 }  // namespace
