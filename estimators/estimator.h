@@ -24,8 +24,8 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "estimators/measurement_screen.h"
-#include "estimators/types.h"
+#include "stobench/estimators/measurement_screen.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

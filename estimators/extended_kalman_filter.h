@@ -28,10 +28,10 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/json_vector.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
 
 namespace stobench {
 

@@ -1,9 +1,9 @@
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 
 #include <cmath>
 #include <limits>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

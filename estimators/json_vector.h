@@ -5,8 +5,8 @@
 #include <string>
 #include <string_view>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/types.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "estimators/gain_design.h"
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 namespace stobench {
 

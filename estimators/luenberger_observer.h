@@ -21,9 +21,9 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/json_vector.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 

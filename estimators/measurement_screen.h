@@ -13,7 +13,7 @@
 // such a value is a corrupted word, not a position, and a linear observer's correction of it
 // (gain × 1e9 and more) would leave nothing of the estimate.
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

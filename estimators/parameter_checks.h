@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

@@ -29,10 +29,10 @@
 #include <string_view>
 #include <utility>
 
-#include "estimators/estimator.h"
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
-#include "estimators/super_twisting_step.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/estimators/json_vector.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/super_twisting_step.h"
 
 namespace stobench {
 

@@ -1,12 +1,12 @@
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/tuning_rules.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "estimators/gain_design.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 

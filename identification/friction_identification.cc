@@ -12,11 +12,11 @@
 #include <sstream>
 #include <string_view>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "plants/coulomb_viscous_friction.h"
-#include "plants/friction_joint.h"
-#include "plants/stribeck_friction.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
+#include "stobench/plants/friction_joint.h"
+#include "stobench/plants/stribeck_friction.h"
 
 namespace stobench {
 namespace {

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 #include "identification/log_csv.h"
 
 namespace stobench {

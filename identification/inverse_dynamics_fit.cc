@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 #include "identification/zero_phase_filter.h"
 
 namespace stobench {

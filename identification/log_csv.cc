@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

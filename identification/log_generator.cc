@@ -1,6 +1,6 @@
 #include "identification/log_generator.h"
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "identification/log_csv.h"
-#include "plants/mechanical_plant.h"
-#include "plants/open_loop_inputs.h"
-#include "plants/random.h"
-#include "plants/sampled_run.h"
+#include "stobench/plants/mechanical_plant.h"
+#include "stobench/plants/open_loop_inputs.h"
+#include "stobench/plants/random.h"
+#include "stobench/plants/sampled_run.h"
 
 namespace stobench {
 

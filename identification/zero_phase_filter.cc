@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "estimators/json_vector.h"
-#include "estimators/parameter_checks.h"
-#include "plants/mechanical_plant.h"
+#include "stobench/estimators/json_vector.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/mechanical_plant.h"
 
 namespace stobench {
 

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/types.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

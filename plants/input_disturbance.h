@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "estimators/parameter_checks.h"
-#include "plants/mechanical_plant.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/mechanical_plant.h"
 
 namespace stobench {
 

@@ -16,9 +16,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "plants/stribeck_friction.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/plants/stribeck_friction.h"
 
 namespace stobench {
 

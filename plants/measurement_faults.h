@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "estimators/parameter_checks.h"
-#include "plants/random.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/random.h"
 
 namespace stobench {
 

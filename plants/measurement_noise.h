@@ -9,8 +9,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "plants/random.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/random.h"
 
 namespace stobench {
 

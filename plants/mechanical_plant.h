@@ -19,7 +19,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "plants/mechanical_plant.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/plants/mechanical_plant.h"
 
 namespace stobench {
 

@@ -13,8 +13,8 @@
 #include <numbers>
 #include <vector>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/types.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

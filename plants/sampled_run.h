@@ -18,10 +18,10 @@
 #include <cmath>
 #include <vector>
 
-#include "estimators/estimator.h"
-#include "plants/input_disturbance.h"
-#include "plants/sensor.h"
-#include "plants/truth_simulator.h"
+#include "stobench/estimators/estimator.h"
+#include "stobench/plants/input_disturbance.h"
+#include "stobench/plants/sensor.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 

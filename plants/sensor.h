@@ -13,12 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/types.h"
-#include "plants/encoder_quantization.h"
-#include "plants/measurement_faults.h"
-#include "plants/measurement_noise.h"
-#include "plants/random.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/types.h"
+#include "stobench/plants/encoder_quantization.h"
+#include "stobench/plants/measurement_faults.h"
+#include "stobench/plants/measurement_noise.h"
+#include "stobench/plants/random.h"
 
 namespace stobench {
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
 
 namespace stobench {
 

@@ -32,8 +32,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "estimators/parameter_checks.h"
-#include "plants/mechanical_plant.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/mechanical_plant.h"
 
 namespace stobench {
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/sign.h"
-#include "estimators/types.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/sign.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

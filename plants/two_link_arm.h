@@ -12,9 +12,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/parameter_checks.h"
-#include "estimators/types.h"
-#include "plants/coulomb_viscous_friction.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/types.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
 
 namespace stobench {
 

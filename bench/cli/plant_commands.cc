@@ -14,10 +14,10 @@
 
 #include "bench/cli/commands.h"
 #include "bench/io/provenance.h"
-#include "plants/lugre_friction.h"
-#include "plants/open_loop_inputs.h"
-#include "plants/sampled_run.h"
-#include "plants/stick_slip_rig.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/open_loop_inputs.h"
+#include "stobench/plants/sampled_run.h"
+#include "stobench/plants/stick_slip_rig.h"
 
 namespace stobench {
 namespace {

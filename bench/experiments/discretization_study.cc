@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

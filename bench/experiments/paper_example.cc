@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "plants/twisting_controller.h"
+#include "stobench/plants/twisting_controller.h"
 
 namespace stobench {
 namespace {

@@ -19,13 +19,13 @@
 #include "bench/registry/estimator_set.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
-#include "estimators/gain_design.h"
-#include "estimators/super_twisting_observer.h"
-#include "estimators/tuning_rules.h"
-#include "plants/controller_feedback.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
-#include "plants/sampled_run.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/super_twisting_observer.h"
+#include "stobench/estimators/tuning_rules.h"
+#include "stobench/plants/controller_feedback.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/sampled_run.h"
 
 namespace stobench {
 

@@ -7,8 +7,8 @@
 #include "bench/registry/plant_registry.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
-#include "estimators/parameter_checks.h"
-#include "plants/random.h"
+#include "stobench/estimators/parameter_checks.h"
+#include "stobench/plants/random.h"
 
 namespace stobench {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/plant_registry.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

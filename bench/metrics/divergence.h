@@ -12,7 +12,7 @@
 #include <cmath>
 #include <vector>
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

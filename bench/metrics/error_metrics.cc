@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

@@ -8,10 +8,10 @@
 #include <utility>
 #include <variant>
 
-#include "estimators/types.h"
-#include "plants/computed_torque_controller.h"
-#include "plants/open_loop_inputs.h"
-#include "plants/twisting_controller.h"
+#include "stobench/estimators/types.h"
+#include "stobench/plants/computed_torque_controller.h"
+#include "stobench/plants/open_loop_inputs.h"
+#include "stobench/plants/twisting_controller.h"
 
 namespace stobench {
 

@@ -4,7 +4,7 @@
 #include <array>
 
 #include "bench/io/json_reader.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

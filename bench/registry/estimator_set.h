@@ -30,13 +30,13 @@
 #include <vector>
 
 #include "bench/io/json_reader.h"
-#include "estimators/extended_kalman_filter.h"
-#include "estimators/high_gain_observer.h"
-#include "estimators/json_vector.h"
-#include "estimators/kalman_filter.h"
-#include "estimators/levant_differentiator.h"
-#include "estimators/luenberger_observer.h"
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/extended_kalman_filter.h"
+#include "stobench/estimators/high_gain_observer.h"
+#include "stobench/estimators/json_vector.h"
+#include "stobench/estimators/kalman_filter.h"
+#include "stobench/estimators/levant_differentiator.h"
+#include "stobench/estimators/luenberger_observer.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 namespace stobench {
 

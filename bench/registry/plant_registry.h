@@ -19,14 +19,14 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/any_controller.h"
-#include "plants/coulomb_viscous_friction.h"
-#include "plants/lugre_friction.h"
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
-#include "plants/stick_slip_rig.h"
-#include "plants/stribeck_friction.h"
-#include "plants/two_link_arm.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/stick_slip_rig.h"
+#include "stobench/plants/stribeck_friction.h"
+#include "stobench/plants/two_link_arm.h"
 
 namespace stobench {
 

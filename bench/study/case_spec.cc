@@ -7,8 +7,8 @@
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
 #include "bench/study/cell_runner.h"
-#include "estimators/gain_design.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/plant_registry.h"
-#include "plants/controller_feedback.h"
-#include "plants/nominal_model.h"
-#include "plants/sampled_run.h"
+#include "stobench/plants/controller_feedback.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/sampled_run.h"
 
 namespace stobench {
 

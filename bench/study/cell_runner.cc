@@ -13,7 +13,7 @@
 #include "bench/metrics/divergence.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
-#include "plants/nominal_model.h"
+#include "stobench/plants/nominal_model.h"
 
 namespace stobench {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
-#include "plants/truth_simulator.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 

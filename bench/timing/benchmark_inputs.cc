@@ -2,9 +2,9 @@
 
 #include <numbers>
 
-#include "plants/pendulum.h"
-#include "plants/sampled_run.h"
-#include "plants/twisting_controller.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/sampled_run.h"
+#include "stobench/plants/twisting_controller.h"
 
 namespace stobench {
 namespace {

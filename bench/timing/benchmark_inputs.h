@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "estimators/types.h"
-#include "plants/pendulum.h"
+#include "stobench/estimators/types.h"
+#include "stobench/plants/pendulum.h"
 
 namespace stobench {
 

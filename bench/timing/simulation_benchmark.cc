@@ -13,9 +13,9 @@
 #include "bench/experiments/paper_example.h"
 #include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/timing/step_floors.h"
-#include "plants/pendulum.h"
-#include "plants/sampled_run.h"
-#include "plants/twisting_controller.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/sampled_run.h"
+#include "stobench/plants/twisting_controller.h"
 
 namespace stobench {
 namespace {

@@ -6,7 +6,7 @@
 #include "bench/timing/decoupled_pendulum_model.h"
 #include "bench/timing/step_cost_fixture.h"
 #include "bench/timing/step_floors.h"
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 namespace stobench {
 namespace {

@@ -17,7 +17,7 @@
 #include <cmath>
 
 #include "bench/timing/step_floors_linear.h"
-#include "estimators/extended_kalman_filter.h"
+#include "stobench/estimators/extended_kalman_filter.h"
 
 namespace stobench {
 

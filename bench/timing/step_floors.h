@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "bench/timing/decoupled_pendulum_model.h"
-#include "estimators/types.h"
+#include "stobench/estimators/types.h"
 
 namespace stobench {
 

@@ -15,7 +15,7 @@
 #include "bench/metrics/statistics.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

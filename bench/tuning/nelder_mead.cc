@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "bench/study/scenario.h"
-#include "estimators/parameter_checks.h"
+#include "stobench/estimators/parameter_checks.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "estimators/extended_kalman_filter.h"
+#include "stobench/estimators/extended_kalman_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
-#include "plants/random.h"
-#include "plants/sampled_run.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/random.h"
+#include "stobench/plants/sampled_run.h"
 
 namespace stobench {
 namespace {

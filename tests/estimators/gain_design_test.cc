@@ -1,4 +1,4 @@
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
-#include "estimators/high_gain_observer.h"
+#include "stobench/estimators/high_gain_observer.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
 
 namespace stobench {
 namespace {

@@ -1,11 +1,11 @@
-#include "estimators/kalman_filter.h"
+#include "stobench/estimators/kalman_filter.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "plants/random.h"
+#include "stobench/plants/random.h"
 
 namespace stobench {
 namespace {

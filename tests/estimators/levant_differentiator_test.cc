@@ -1,4 +1,4 @@
-#include "estimators/levant_differentiator.h"
+#include "stobench/estimators/levant_differentiator.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "estimators/luenberger_observer.h"
+#include "stobench/estimators/luenberger_observer.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <complex>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/super_twisting_observer.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 
 #include <vector>
 
-#include "plants/mass_spring.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
 #include "tests/support/allocation_counter.h"
 
 namespace stobench {

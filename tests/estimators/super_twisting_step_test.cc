@@ -1,6 +1,6 @@
 // The one-coordinate super-twisting steps against their defining equations, solved by hand.
 
-#include "estimators/super_twisting_step.h"
+#include "stobench/estimators/super_twisting_step.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/tuning_rules.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <complex>
 #include <numbers>
 
-#include "estimators/kalman_filter.h"
+#include "stobench/estimators/kalman_filter.h"
 
 namespace stobench {
 namespace {

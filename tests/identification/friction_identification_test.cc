@@ -7,13 +7,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimators/gain_design.h"
-#include "estimators/super_twisting_observer.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/super_twisting_observer.h"
 #include "identification/log_generator.h"
-#include "plants/friction_joint.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
-#include "plants/stribeck_friction.h"
+#include "stobench/plants/friction_joint.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/stribeck_friction.h"
 
 namespace stobench {
 namespace {

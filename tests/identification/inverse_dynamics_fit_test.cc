@@ -10,8 +10,8 @@
 #include <string>
 
 #include "identification/log_generator.h"
-#include "plants/coulomb_viscous_friction.h"
-#include "plants/friction_joint.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
+#include "stobench/plants/friction_joint.h"
 
 namespace stobench {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "plants/lugre_friction.h"
-#include "plants/two_link_arm.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/two_link_arm.h"
 
 namespace stobench {
 namespace {

@@ -6,10 +6,10 @@
 
 #include <cmath>
 
-#include "plants/lugre_friction.h"
-#include "plants/mass_spring.h"
-#include "plants/stribeck_friction.h"
-#include "plants/truth_simulator.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/stribeck_friction.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/random.h"
+#include "stobench/plants/random.h"
 
 #include <gtest/gtest.h>
 

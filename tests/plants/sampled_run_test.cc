@@ -1,15 +1,15 @@
 // The sampling loop: zero-order hold, delay, jitter, disturbance and noise line up with the
 // samples exactly.
 
-#include "plants/sampled_run.h"
+#include "stobench/plants/sampled_run.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "plants/mass_spring.h"
-#include "plants/open_loop_inputs.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/open_loop_inputs.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/sensor.h"
+#include "stobench/plants/sensor.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -10,13 +10,13 @@
 #include <type_traits>
 #include <utility>
 
-#include "plants/friction_joint.h"
-#include "plants/lugre_friction.h"
-#include "plants/mass_spring.h"
-#include "plants/mechanical_plant.h"
-#include "plants/pendulum.h"
-#include "plants/stick_slip_rig.h"
-#include "plants/stribeck_friction.h"
+#include "stobench/plants/friction_joint.h"
+#include "stobench/plants/lugre_friction.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/mechanical_plant.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/stick_slip_rig.h"
+#include "stobench/plants/stribeck_friction.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/stick_slip_rig.h"
+#include "stobench/plants/stick_slip_rig.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <numbers>
 #include <vector>
 
-#include "plants/nominal_model.h"
-#include "plants/truth_simulator.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 namespace {

@@ -1,4 +1,4 @@
-#include "plants/truth_simulator.h"
+#include "stobench/plants/truth_simulator.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "plants/mass_spring.h"
-#include "plants/pendulum.h"
+#include "stobench/plants/mass_spring.h"
+#include "stobench/plants/pendulum.h"
 
 namespace stobench {
 namespace {

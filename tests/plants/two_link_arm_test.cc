@@ -1,17 +1,17 @@
-#include "plants/two_link_arm.h"
+#include "stobench/plants/two_link_arm.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "estimators/super_twisting_observer.h"
-#include "plants/computed_torque_controller.h"
-#include "plants/mechanical_plant.h"
-#include "plants/nominal_model.h"
-#include "plants/random.h"
-#include "plants/sampled_run.h"
-#include "plants/truth_simulator.h"
+#include "stobench/estimators/super_twisting_observer.h"
+#include "stobench/plants/computed_torque_controller.h"
+#include "stobench/plants/mechanical_plant.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/random.h"
+#include "stobench/plants/sampled_run.h"
+#include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
 namespace {

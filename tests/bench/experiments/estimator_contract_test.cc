@@ -12,8 +12,8 @@
 
 #include "bench/experiments/paper_example.h"
 #include "bench/registry/estimator_set.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
 #include "tests/support/allocation_counter.h"
 
 namespace stobench {

@@ -5,9 +5,9 @@
 #include <set>
 #include <string>
 
-#include "estimators/tuning_rules.h"
-#include "plants/nominal_model.h"
-#include "plants/pendulum.h"
+#include "stobench/estimators/tuning_rules.h"
+#include "stobench/plants/nominal_model.h"
+#include "stobench/plants/pendulum.h"
 
 namespace stobench {
 namespace {

@@ -9,8 +9,8 @@
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
-#include "plants/pendulum.h"
-#include "plants/two_link_arm.h"
+#include "stobench/plants/pendulum.h"
+#include "stobench/plants/two_link_arm.h"
 
 namespace stobench {
 namespace {

@@ -7,7 +7,7 @@
 #include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
-#include "estimators/gain_design.h"
+#include "stobench/estimators/gain_design.h"
 
 namespace stobench {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {

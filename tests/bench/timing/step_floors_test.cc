@@ -9,8 +9,8 @@
 #include "bench/experiments/paper_example.h"
 #include "bench/timing/benchmark_inputs.h"
 #include "bench/timing/step_cost_estimators.h"
-#include "estimators/super_twisting_observer.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/super_twisting_observer.h"
+#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {

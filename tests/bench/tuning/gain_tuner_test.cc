@@ -12,8 +12,8 @@
 #include "bench/registry/estimator_set.h"
 #include "bench/study/case_spec.h"
 #include "bench/tuning/nelder_mead.h"
-#include "estimators/gain_design.h"
-#include "estimators/tuning_rules.h"
+#include "stobench/estimators/gain_design.h"
+#include "stobench/estimators/tuning_rules.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
