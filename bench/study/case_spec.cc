@@ -44,12 +44,15 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
   return terms;
 }
 
-/// The standard deviation of the measurement noise (uniform: b/√3; sinusoid: ε/√2, its RMS).
-double noise_std_of(const MeasurementNoise& n) {
+/// The standard deviation of what the sensor adds to q: its noise (uniform: b/√3; sinusoid: ε/√2, its RMS)
+/// and its quantization, r/√12 (the error of a truncating quantizer, uniform over one count), independent.
+double measurement_std_of(const SensorOptions& s) {
+  const MeasurementNoise& n = s.noise;
   const double random = n.kind == MeasurementNoise::Kind::kGaussian  ? n.scale
                         : n.kind == MeasurementNoise::Kind::kUniform ? n.scale / std::sqrt(3.0)
                                                                      : 0.0;
-  return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude);
+  const double r = s.quantization.resolution;
+  return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude + r * r / 12.0);
 }
 
 /// {"rule": "default", what the scenario knows...}: the estimator's parameters by its tuning rule
@@ -77,7 +80,7 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
   }
   ScenarioKnowledge k;
   k.delta = delta;
-  k.noise_std = r.non_negative_number("noise_std", noise_std_of(sampling.sensor.noise));
+  k.noise_std = r.non_negative_number("noise_std", measurement_std_of(sampling.sensor));
   k.f_plus = r.non_negative_number("f_plus", k.f_plus);
   k.acceleration_bound = r.non_negative_number("acceleration_bound", k.acceleration_bound);
   k.initial_position_spread = r.positive_number("initial_position_spread", k.initial_position_spread);
@@ -140,13 +143,58 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   return validated_at(s, path);
 }
 
-/// "disturbance": Δ(t) = bias + amplitude sin(frequency t) (input_disturbance.h).
-InputDisturbance read_disturbance(const nlohmann::json& j, const std::string& path) {
+/// One term of a disturbance: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
+DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
   JsonObjectReader r(j, path);
-  InputDisturbance d{.bias = r.number("bias", 0.0),
-                     .amplitude = r.non_negative_number("amplitude", 0.0),
-                     .frequency = r.number("frequency", 0.0)};
+  const std::string kind = r.choice("kind", {"constant", "sinusoid", "step", "ramp"}, "");
+  DisturbanceTerm term;
+  if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
+  if (kind == "sinusoid") {
+    term = DisturbanceTerm::sinusoid(r.number("amplitude"), r.number("frequency"), r.number("phase", 0.0));
+  }
+  if (kind == "step") term = DisturbanceTerm::step(r.number("height"), r.number("time"));
+  if (kind == "ramp") term = DisturbanceTerm::ramp(r.number("slope"), r.number("time", 0.0));
   r.finish();
+  return term;
+}
+
+/// One joint's disturbance: {"enters_as": "force" | "acceleration", "terms": [...]}, or the first form,
+/// {"bias": b, "amplitude": a, "frequency": ω}: Δ(t) = b + a sin(ω t) as a force.
+JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  JointDisturbance d;
+  if (!r.has("terms") && !r.has("enters_as")) {
+    d.terms = {DisturbanceTerm::constant(r.number("bias", 0.0)),
+               DisturbanceTerm::sinusoid(r.non_negative_number("amplitude", 0.0), r.number("frequency", 0.0))};
+    r.finish();
+    return d;
+  }
+  d.as_acceleration = r.choice("enters_as", {"force", "acceleration"}, "force") == "acceleration";
+  const nlohmann::json& terms = r.required("terms");
+  if (!terms.is_array()) {
+    throw JsonInputError(r.child_path("terms"),
+                         "expected an array of terms, e.g. [{\"kind\": \"sinusoid\", \"amplitude\": 0.5, "
+                         "\"frequency\": 2}], got " +
+                             json_snippet(terms));
+  }
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    d.terms.push_back(read_disturbance_term(terms[i], r.child_path("terms") + "[" + std::to_string(i) + "]"));
+  }
+  r.finish();
+  return d;
+}
+
+/// "disturbance": one joint's disturbance (every joint), or an array of one per joint (input_disturbance.h).
+InputDisturbance read_disturbance(const nlohmann::json& j, const std::string& path) {
+  InputDisturbance d;
+  if (j.is_array()) {
+    if (j.empty()) throw JsonInputError(path, "expected one disturbance per joint, got an empty array");
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      d.joints.push_back(read_joint_disturbance(j[i], path + "[" + std::to_string(i) + "]"));
+    }
+  } else {
+    d.joints.push_back(read_joint_disturbance(j, path));
+  }
   return validated_at(d, path);
 }
 
@@ -154,6 +202,41 @@ std::vector<double> read_vector(JsonObjectReader& r, const std::string& key) {
   const nlohmann::json& v = r.required(key);
   if (!v.is_array() || v.empty()) throw JsonInputError(r.child_path(key), "expected a non-empty array of numbers");
   return r.numbers(key, v.size());
+}
+
+/// "initial_estimate": "zero", "measured" or {"q": [...], "qdot": [...]}.
+InitialEstimateSpec read_initial_estimate(JsonObjectReader& e) {
+  InitialEstimateSpec s;
+  s.path = e.child_path("initial_estimate");
+  const nlohmann::json* j = e.optional("initial_estimate");
+  if (!j) return s;
+  if (j->is_object()) {
+    JsonObjectReader r(*j, s.path);
+    s.kind = InitialEstimateSpec::Kind::kGiven;
+    s.q = read_vector(r, "q");
+    s.qdot = read_vector(r, "qdot");
+    r.finish();
+    return s;
+  }
+  if (!j->is_string()) {
+    throw JsonInputError(s.path,
+                         "expected \"zero\", \"measured\" or {\"q\": [...], \"qdot\": [...]}, got " + json_snippet(*j));
+  }
+  s.kind = e.choice("initial_estimate", {"zero", "measured"}, "zero") == "measured"
+               ? InitialEstimateSpec::Kind::kMeasured
+               : InitialEstimateSpec::Kind::kZero;
+  return s;
+}
+
+/// "window": [t0, t1] with 0 <= t0 < t1 <= duration.
+std::pair<double, double> read_window(JsonObjectReader& metrics, double duration) {
+  const std::string path = metrics.child_path("window");
+  const std::vector<double> w = metrics.numbers("window", 2);
+  if (!(w[0] >= 0.0 && w[0] < w[1] && w[1] <= duration)) {
+    throw JsonInputError(path, "expected [t0, t1] with 0 <= t0 < t1 <= the duration " + describe_value(duration) +
+                                   ", got [" + describe_value(w[0]) + ", " + describe_value(w[1]) + "]");
+  }
+  return {w[0], w[1]};
 }
 
 }  // namespace
@@ -198,8 +281,9 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   if (const nlohmann::json* m = top.optional("measurement")) {
     c.sampling.sensor = read_sensor(*m, top.child_path("measurement"));
   }
+  c.disturbance_path = top.child_path("disturbance");
   if (const nlohmann::json* d = top.optional("disturbance")) {
-    c.sampling.disturbance = read_disturbance(*d, top.child_path("disturbance"));
+    c.sampling.disturbance = read_disturbance(*d, c.disturbance_path);
   }
   try {
     c.sampling.validate();
@@ -222,6 +306,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
       }
       c.accuracy_window_start = start;
     }
+    if (metrics.has("window")) c.window = read_window(metrics, c.sampling.duration);
     metrics.finish();
   }
 
@@ -238,6 +323,11 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
     EstimatorSpec spec;
     spec.name = e.string("name");
     spec.label = e.string("label", spec.name);
+    if (spec.label.empty()) {
+      throw JsonInputError(e.child_path("label"),
+                           "empty label; give the estimator a name for its rows, or leave "
+                           "\"label\" out to use its name");
+    }
     spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
     if (spec.params.is_object() && spec.params.contains("rule")) {
       // The scheme's options are not gains: they pass through a rule unchanged.
@@ -253,7 +343,7 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
       spec.params.update(scheme);
     }
     spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
-    spec.initial_estimate = e.choice("initial_estimate", {"zero", "measured"}, "zero");
+    spec.initial_estimate = read_initial_estimate(e);
     spec.path = path;
     e.finish();
     if (!labels.insert(spec.label).second) {
@@ -273,8 +363,15 @@ void check_case(const CaseSpec& spec) {
     constexpr int N = Plant::kDim;
     make_controller(spec.controller, spec.controller_path, plant);
     initial_state<N>(spec);
+    const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
+    if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
+      throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +
+                                                      std::to_string(N) + " (one per joint), got " +
+                                                      std::to_string(disturbed_joints));
+    }
     for (const EstimatorSpec& e : spec.estimators) {
       make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
+      initial_estimate_of<N>(e, Vec<N>::Zero());
     }
   });
 }

@@ -36,6 +36,7 @@ EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, 
                             .rms_after_convergence = kNaN};
   }
   if (c.accuracy_window_start) out.max_position_error_in_window = out.max_velocity_error_in_window = kNaN;
+  if (c.window) out.position_in_window = out.velocity_in_window = WindowErrors{kNaN, kNaN};
   out.chattering = kNaN;
   out.steps = static_cast<long>(steps);
   out.ns_per_step = elapsed_ns / static_cast<double>(steps);
@@ -127,7 +128,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         const std::vector<Sample<N>>& samples = *run.samples;
         std::vector<Estimate<N>>& estimates = workspace.buffers<TypedBuffers<N>>().estimates;
         estimates.resize(samples.size());
-        e.reset(initial_estimate(spec, samples.front()));
+        e.reset(initial_estimate_of<N>(spec, samples.front().y));
         const auto start = Clock::now();
         for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
@@ -186,8 +187,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       } else {
         cell.estimators.push_back(std::visit(
             [&](auto& e) {
-              Estimate<N> xhat0;
-              if (spec.initial_estimate == "measured") xhat0.q = x0.q;  // y(0) = q(0) before any noise
+              const Estimate<N> xhat0 = initial_estimate_of<N>(spec, x0.q);  // y(0) = q(0) before any noise
               const auto start = Clock::now();
               SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
@@ -218,6 +218,10 @@ void set_error_metrics(const CaseSpec& c, std::span<const double> t, std::span<c
   if (c.accuracy_window_start) {
     out.max_position_error_in_window = max_error_from(t, e1, *c.accuracy_window_start);
     out.max_velocity_error_in_window = max_error_from(t, e2, *c.accuracy_window_start);
+  }
+  if (c.window) {
+    out.position_in_window = window_errors(t, e1, c.window->first, c.window->second);
+    out.velocity_in_window = window_errors(t, e2, c.window->first, c.window->second);
   }
 }
 
@@ -365,6 +369,7 @@ nlohmann::json to_json(const CellResult& cell) {
   nlohmann::json estimators = nlohmann::json::array();
   for (const EstimatorOutcome& e : cell.estimators) {
     nlohmann::json o = {{"label", e.label},
+                        {"params", e.params},
                         {"position", to_json(e.position)},
                         {"velocity", to_json(e.velocity)},
                         {"chattering", number_or_null(e.chattering)},
@@ -378,6 +383,10 @@ nlohmann::json to_json(const CellResult& cell) {
     if (e.max_velocity_error_in_window)
       o["max_velocity_error_in_window"] = number_or_null(*e.max_velocity_error_in_window);
     if (e.implicit_fallbacks > 0) o["implicit_fallbacks"] = e.implicit_fallbacks;
+    for (auto [key, field] : {std::pair{"position_in_window", &e.position_in_window},
+                              std::pair{"velocity_in_window", &e.velocity_in_window}}) {
+      if (*field) o[key] = {{"rms", number_or_null((*field)->rms)}, {"max", number_or_null((*field)->max)}};
+    }
     estimators.push_back(std::move(o));
   }
   return {{"grid_index", cell.grid_index},
@@ -402,12 +411,27 @@ CellResult cell_from_json(const nlohmann::json& j, const std::string& path) {
     JsonObjectReader e(list[i], r.child_path("estimators") + "[" + std::to_string(i) + "]");
     EstimatorOutcome o;
     o.label = e.string("label");
+    if (const nlohmann::json* p = e.optional("params")) {
+      if (!p->is_object() && !p->is_null()) {
+        throw JsonInputError(e.child_path("params"),
+                             "expected the estimator's parameters as an object, got " + json_snippet(*p));
+      }
+      o.params = *p;
+    }
     o.position = metrics_from_json(e.required("position"), e.child_path("position"));
     o.velocity = metrics_from_json(e.required("velocity"), e.child_path("velocity"));
     o.chattering = magnitude_or_nan(e, "chattering");
     for (auto [key, field] : {std::pair{"max_position_error_in_window", &o.max_position_error_in_window},
                               std::pair{"max_velocity_error_in_window", &o.max_velocity_error_in_window}}) {
       if (const nlohmann::json* v = e.optional(key)) *field = number_or_nan(*v, e.child_path(key));
+    }
+    for (auto [key, field] : {std::pair{"position_in_window", &o.position_in_window},
+                              std::pair{"velocity_in_window", &o.velocity_in_window}}) {
+      if (const nlohmann::json* v = e.optional(key)) {
+        JsonObjectReader w(*v, e.child_path(key));
+        *field = WindowErrors{magnitude_or_nan(w, "rms"), magnitude_or_nan(w, "max")};
+        w.finish();
+      }
     }
     o.steps = e.integer("steps", 0, 0, 1L << 40);
     o.rejected_measurements = e.integer("rejected_measurements", 0, 0, o.steps);

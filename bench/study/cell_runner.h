@@ -17,8 +17,8 @@ namespace stobench {
 
 struct EstimatorOutcome {
   std::string label;
-  /// The estimator's resolved parameters (estimator_params(): gains, δ, scheme, model); not written to the cell
-  /// files, whose scenario names them.
+  /// The estimator's resolved parameters (estimator_params(): gains, δ, scheme, model), what a rule resolved to;
+  /// in the cell files and in each table row.
   nlohmann::json params;
   ErrorMetrics position;  ///< of max_j |q_j − q̂_j|
   ErrorMetrics velocity;  ///< of max_j |q̇_j − q̂̇_j|
@@ -26,6 +26,9 @@ struct EstimatorOutcome {
   /// sets that start; NaN when diverged.
   std::optional<double> max_position_error_in_window;
   std::optional<double> max_velocity_error_in_window;
+  /// RMS and max of e1, e2 over CaseSpec::window, when the case sets it; NaN when diverged.
+  std::optional<WindowErrors> position_in_window;
+  std::optional<WindowErrors> velocity_in_window;
   /// Total variation of q̂̇ over that of q̇, from the velocity convergence time on (the whole run
   /// if it never converged): 1 is a smooth estimate, larger values are chattering.
   double chattering = 0.0;
