@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "bench/registry/tuned_params.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/scenario.h"
-#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {
