@@ -32,6 +32,8 @@ install(FILES ${PROJECT_BINARY_DIR}/stobench-config.cmake ${PROJECT_BINARY_DIR}/
 
 # `cpack -G DEB` in the build folder writes stobench-dev_<version>_<arch>.deb; installed with
 # `apt install ./stobench-dev_*.deb`, find_package(stobench) finds it under /usr.
+# The package holds the library only: packaging must not build the whole bench first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 set(CPACK_PACKAGE_NAME stobench-dev)
 set(CPACK_PACKAGE_VENDOR stobench)
 set(CPACK_PACKAGE_CONTACT "stobench maintainers <stobench@localhost>")

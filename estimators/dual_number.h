@@ -28,7 +28,9 @@ struct Dual {
   explicit Dual(double value) : a(value) {}
   /// The k-th independent variable: derivative 1 in direction k.
   Dual(double value, int k) : a(value) { v[k] = 1.0; }
-  Dual(double value, const Tangent& tangent) : a(value), v(tangent) {}
+  /// From an Eigen expression of the derivatives, evaluated straight into v (no temporary).
+  template <typename Derived>
+  Dual(double value, const Eigen::MatrixBase<Derived>& tangent) : a(value), v(tangent) {}
 
   Dual& operator+=(const Dual& y) { return *this = *this + y; }
   Dual& operator-=(const Dual& y) { return *this = *this - y; }

@@ -5,6 +5,8 @@
 #   format     every C++ file formatted as .clang-format says (scripts/check_format.sh);
 #   release    the Release build (g++, the flags of the published numbers) and every test (ctest),
 #              the include-direction test among them;
+#   consumer   the library as a user's project links it: against an installed prefix, with
+#              add_subdirectory and from the Debian package (tests/consumer/consumer_test.sh);
 #   cluster    a study submitted with `stobench slurm` to a real, local one-node Slurm, its merged
 #              table checked against a single-machine run (tests/cluster/slurm_study_test.sh);
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
@@ -84,6 +86,14 @@ run_ctest "$repo/build" release
 end_stage
 
 if [ "$quick" -eq 0 ]; then
+  begin_stage consumer "a user's project against the installed library, add_subdirectory and the .deb"
+  if bash "$repo/tests/consumer/consumer_test.sh" "$repo/build"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+  fi
+  end_stage
+
   begin_stage cluster "a study as a Slurm job array on a local one-node Slurm"
   if bash "$repo/tests/cluster/slurm_study_test.sh" "$repo/build/bench/stobench"; then
     passed=$((passed + 1))

@@ -265,7 +265,7 @@ RecordedEstimates run_recorded_typed(const CaseSpec& c, const EstimatorSpec& spe
           if constexpr (kInjection || kFrictionState) unknown.resize(n);
           SignFunction sign = SignFunction::exact();
           if constexpr (kFrictionState) sign = SignFunction::tanh(spec.params.at("friction_sign_width").get<double>());
-          e.reset(initial_estimate(spec, samples.front()));
+          e.reset(initial_estimate_of<N>(spec, samples.front().y));
           const auto start = Clock::now();
           for (std::size_t k = 0; k < n; ++k) {
             estimates[k] = e.step(samples[k]);

@@ -57,15 +57,6 @@ struct CellResult {
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
                     TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
 
-/// The estimate an estimator starts from: zero (the paper's choice) or, with "initial_estimate":
-/// "measured", the first measurement's position.
-template <int N>
-Estimate<N> initial_estimate(const EstimatorSpec& spec, const Sample<N>& first) {
-  Estimate<N> x;
-  if (spec.initial_estimate == "measured") x.q = first.y;
-  return x;
-}
-
 /// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
 /// times (the metrics of every cell; diverged when the estimate left every scale); elapsed_ns is
 /// the time its steps took. Instantiated for the plants' dimensions, 1 and 2.

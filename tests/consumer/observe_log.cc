@@ -1,5 +1,6 @@
 // A 1 kHz-style loop over a CSV of samples: the super-twisting observer on a joint model the user
-// writes, the estimate fed to a PD controller. Reads t,y,u rows (a header line first) and prints
+// writes, the estimate fed to a PD controller. Reads t,y,u rows (after '#' comments and a header
+// line, as stobench writes logs) and prints
 // t,q_hat,qdot_hat,command per sample.
 //   observe_log LOG.csv INERTIA VISCOUS GRAVITY OFFSET ALPHA LAMBDA DELTA
 // The model J q̈ = u − (g sin q + offset) − b q̇ is the nominal model stobench's bench builds for a
@@ -45,9 +46,14 @@ int main(int argc, char** argv) {
       model, {stobench::Vec<1>(number(6)), stobench::Vec<1>(number(7))}, number(8));
   observer.reset({});
   std::string line;
-  std::getline(log, line);  // the header
+  bool header = true;
   std::printf("t,q_hat,qdot_hat,command\n");
   while (std::getline(log, line)) {
+    if (line.empty() || line[0] == '#') continue;  // the log's provenance comments
+    if (header) {                                  // "t [s],q [rad],u [N m]"
+      header = false;
+      continue;
+    }
     std::istringstream row(line);
     double t = 0, y = 0, u = 0;
     char comma = 0;
