@@ -85,22 +85,18 @@ bash "$repo/scripts/build.sh" "$repo/build"
 run_ctest "$repo/build" release
 end_stage
 
-if [ "$quick" -eq 0 ]; then
-  begin_stage consumer "a user's project against the installed library, add_subdirectory and the .deb"
-  if bash "$repo/tests/consumer/consumer_test.sh" "$repo/build"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-  fi
+# A stage that is one test script, counted as one test: run_script_stage NAME DESCRIPTION SCRIPT ARGS...
+run_script_stage() {
+  begin_stage "$1" "$2"
+  if bash "${@:3}"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
   end_stage
+}
 
-  begin_stage cluster "a study as a Slurm job array on a local one-node Slurm"
-  if bash "$repo/tests/cluster/slurm_study_test.sh" "$repo/build/bench/stobench"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-  fi
-  end_stage
+if [ "$quick" -eq 0 ]; then
+  run_script_stage consumer "a user's project against the installed library, add_subdirectory and the .deb" \
+    "$repo/tests/consumer/consumer_test.sh" "$repo/build"
+  run_script_stage cluster "a study as a Slurm job array on a local one-node Slurm" \
+    "$repo/tests/cluster/slurm_study_test.sh" "$repo/build/bench/stobench"
 fi
 
 # Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications; the model-mismatch test's

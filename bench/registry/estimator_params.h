@@ -25,6 +25,12 @@ nlohmann::json describe_model(const Model& model) {
   }
 }
 
+/// Levant's differentiator knows no model.
+template <int N>
+nlohmann::json describe_model(const ZeroModel<N>&) {
+  return {{"model", "none"}};
+}
+
 template <NominalModel Model>
 nlohmann::json estimator_params(const SuperTwistingObserver<Model>& e) {
   return {{"alpha", to_json_array(e.gains().alpha)},
@@ -87,7 +93,6 @@ nlohmann::json estimator_params(const KalmanFilter<N, kOrder>& e) {
 template <int N>
 nlohmann::json estimator_params(const LevantDifferentiator<N>& e) {
   nlohmann::json p = estimator_params(e.super_twisting());
-  p["model"] = {{"model", "none"}};
   p["lipschitz_bound"] = to_json_array(e.lipschitz_bound());
   p["gain_rule"] = "levant_1998: lambda = 1.5 sqrt(L), alpha = 1.1 L";
   return p;

@@ -2,8 +2,8 @@
 """Checks every project include against the room table of docs/architecture.md.
 
 A file in room R may include files of R and of the rooms the table lists for R; a test in
-tests/X/ may include what room X may, X itself and tests/support, unless the table has a row of
-its own for tests/X. Every included path must exist
+tests/X/ may include what room X may, X itself, its own folder's helpers and tests/support, unless
+the table has a row of its own for tests/X. Every included path must exist
 (from the repository root), and every C++ file must belong to a room of the table. The rooms of the
 installed library (estimators, plants) are included through their installed prefix, as
 "stobench/estimators/...", everywhere, so the same line compiles in this tree and against an
@@ -62,7 +62,7 @@ def allowed_rooms(path, table):
         mirrored = room_of(path[len("tests/"):], table)
         if mirrored is None:
             return None, None
-        return "tests/" + mirrored, table[mirrored] | {mirrored, "tests/support"}
+        return "tests/" + mirrored, table[mirrored] | {mirrored, "tests/" + mirrored, "tests/support"}
     room = room_of(path, table)
     if room is None:
         return None, None
@@ -96,7 +96,7 @@ def violations(root, table):
                 found.append(f"{name}:{line}: includes \"{included}\", which is not a file of the repository "
                              "(includes are written from the repository root)")
                 continue
-            target = room_of(included, table)
+            target = allowed_rooms(included, table)[0] if included.startswith("tests/") else room_of(included, table)
             if target is None:
                 found.append(f"{name}:{line}: includes \"{included}\", which is in no room")
             elif target not in allowed:

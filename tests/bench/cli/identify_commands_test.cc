@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
+#include "tests/support/scratch_dir.h"
 
 namespace stobench {
 namespace {
@@ -25,12 +26,7 @@ void run_command(std::vector<std::string> args) {
   app.parse(args);
 }
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("stobench_identify_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch_dir(const std::string& name) { return stobench::testing::scratch_dir("stobench_identify", name); }
 
 TEST(IdentifyCommand, EveryBadLogFailsWithItsLineAndWritesNoFile) {
   const fs::path dir = scratch_dir("bad");

@@ -4,7 +4,6 @@
 // code 2, a message naming the file and the JSON path, and no output.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include <string>
 
 #include "tests/support/run_command.h"
+#include "tests/support/scratch_dir.h"
 
 namespace stobench {
 namespace {
@@ -22,12 +22,7 @@ using testing::shell_quote;
 
 const std::string kBinary = STOBENCH_BINARY;
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("stobench_id_workflow_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch_dir(const std::string& name) { return stobench::testing::scratch_dir("stobench_id_workflow", name); }
 
 void write_json(const fs::path& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(2); }
 

@@ -8,7 +8,6 @@
 #include "bench/identification/log_estimation.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -18,6 +17,7 @@
 
 #include "bench/study/scenario.h"
 #include "tests/support/run_command.h"
+#include "tests/support/scratch_dir.h"
 
 namespace stobench {
 namespace {
@@ -28,12 +28,7 @@ using testing::shell_quote;
 
 const std::string kBinary = STOBENCH_BINARY;
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("stobench_estimate_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch_dir(const std::string& name) { return stobench::testing::scratch_dir("stobench_estimate", name); }
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 

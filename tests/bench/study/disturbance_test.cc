@@ -11,6 +11,7 @@
 #include "bench/study/scenario.h"
 #include "stobench/plants/pendulum.h"
 #include "stobench/plants/two_link_arm.h"
+#include "tests/bench/study/scenario_error.h"
 
 namespace stobench {
 namespace {
@@ -92,15 +93,7 @@ TEST(Disturbance, EachJointHasItsOwnTermsAndAnAccelerationIsScaledByTheMassMatri
 }
 
 TEST(Disturbance, BadFormsAreRefusedWithTheirPath) {
-  auto message = [](const nlohmann::json& disturbance) {
-    try {
-      nlohmann::json j = pendulum_study(disturbance);
-      parse_scenario(j, "inline");
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  auto message = [](const nlohmann::json& disturbance) { return testing::scenario_error(pendulum_study(disturbance)); };
   const nlohmann::json constant = {{"terms", {{{"kind", "constant"}, {"value", 1.0}}}}};
   EXPECT_NE(
       message({constant, constant}).find("$.disturbance: expected one disturbance for every joint or an array of 1"),

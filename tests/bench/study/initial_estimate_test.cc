@@ -6,6 +6,7 @@
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
+#include "tests/bench/study/scenario_error.h"
 
 namespace stobench {
 namespace {
@@ -53,14 +54,7 @@ TEST(InitialEstimate, GivenValuesAreWhereTheObserverStarts) {
 }
 
 TEST(InitialEstimate, BadValuesAreRefusedWithTheirPath) {
-  auto message = [](const nlohmann::json& scenario) {
-    try {
-      parse_scenario(scenario, "inline");
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto message = testing::scenario_error;
   const std::string path = "$.estimators[0].initial_estimate";
   EXPECT_NE(message(pendulum_with_start({{"q", {0.1, 0.2}}, {"qdot", {0.0, 0.0}}}, "true_state"))
                 .find(path + ": expected q and qdot of 1 coordinates"),

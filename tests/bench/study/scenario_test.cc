@@ -9,6 +9,7 @@
 #include "bench/io/json_reader.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
+#include "tests/bench/study/scenario_error.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -175,14 +176,7 @@ TEST(Scenario, EveryExampleInTheRepositoryValidates) {
 }
 
 TEST(Scenario, IntegerFieldsAreIntegersAndLabelsAreNotEmpty) {
-  auto message = [](const nlohmann::json& scenario) {
-    try {
-      parse_scenario(scenario, "inline");
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto message = testing::scenario_error;
   // 1.0 is refused wherever an integer is expected, as seeds.base always refused it.
   nlohmann::json j = minimal_scenario();
   j["measurement"] = {{"delay_samples", 1.0}};

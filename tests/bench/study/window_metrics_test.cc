@@ -11,6 +11,7 @@
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/table_report.h"
+#include "tests/bench/study/scenario_error.h"
 
 namespace stobench {
 namespace {
@@ -95,12 +96,7 @@ TEST(WindowMetrics, BadWindowsAreRefusedWithTheirPath) {
   auto message = [](const nlohmann::json& window) {
     nlohmann::json j = pendulum_with_window(0, 0.5);
     j["metrics"]["window"] = window;
-    try {
-      parse_scenario(j, "inline");
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return testing::scenario_error(j);
   };
   const std::string expected = "$.metrics.window: expected [t0, t1] with 0 <= t0 < t1 <= the duration 0.5";
   EXPECT_NE(message({0.3, 0.1}).find(expected), std::string::npos);
