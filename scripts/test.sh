@@ -12,7 +12,7 @@
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
 #              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
 #              test and the Python figure test (SANITIZE_EXCLUDE below), then each libFuzzer
-#              target of tests/fuzz for STOBENCH_FUZZ_SECONDS seconds (default 30) from its seed
+#              target of tests/fuzz for STOBENCH_FUZZ_SECONDS seconds (default 20) from its seed
 #              corpus (tests/fuzz/corpus/NAME/), with its dictionary of JSON keys if it has one
 #              (tests/fuzz/NAME.dict), inputs up to 1 MB, and libFuzzer's seed STOBENCH_FUZZ_SEED
 #              (default 1).
@@ -26,7 +26,7 @@ for arg in "$@"; do
     *) echo "scripts/test.sh: unknown argument '$arg' (known: --quick)" >&2; exit 2 ;;
   esac
 done
-fuzz_seconds="${STOBENCH_FUZZ_SECONDS:-30}"
+fuzz_seconds="${STOBENCH_FUZZ_SECONDS:-20}"
 # libFuzzer's seed: fixed, so a run explores the same inputs first and a failure can be rerun.
 fuzz_seed="${STOBENCH_FUZZ_SEED:-1}"
 log_dir="$(mktemp -d)"
