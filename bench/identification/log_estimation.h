@@ -4,7 +4,7 @@
 // `stobench run` builds them, from one case of a scenario (bench/study/case_spec.h): the same
 // registry (bench/registry/estimator_set.h), the same nominal model of the case's plant
 // (model_of), the same initial estimate, the same step loop, and, against a reference velocity,
-// the same metrics (evaluate_estimates of bench/study/cell_runner.h). A log simulated by
+// the same metrics (run_on_recorded of bench/study/recorded_run.h, in the cell runner). A log simulated by
 // `simulate-log --with-velocity` from a scenario thus gives, against its true velocity, the
 // velocity errors `run` reports for that scenario's first replicate.
 //

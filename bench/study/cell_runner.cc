@@ -55,8 +55,9 @@ double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimat
   return tv_estimate / tv_truth;
 }
 
-}  // namespace
-
+/// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
+/// times (the metrics of every cell; diverged when the estimate left every scale); elapsed_ns is
+/// the time its steps took.
 template <int N>
 EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
                                     const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
@@ -91,15 +92,6 @@ EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c
   out.ns_per_step = elapsed_ns / static_cast<double>(n);
   return out;
 }
-
-template EstimatorOutcome evaluate_estimates<1>(const EstimatorSpec&, const CaseSpec&, const std::vector<Sample<1>>&,
-                                                const std::vector<Estimate<1>>&, const std::vector<Estimate<1>>&,
-                                                double, CellWorkspace&);
-template EstimatorOutcome evaluate_estimates<2>(const EstimatorSpec&, const CaseSpec&, const std::vector<Sample<2>>&,
-                                                const std::vector<Estimate<2>>&, const std::vector<Estimate<2>>&,
-                                                double, CellWorkspace&);
-
-namespace {
 
 /// A worker's buffers for plants of N coordinates (CellWorkspace::buffers).
 template <int N>

@@ -57,14 +57,6 @@ struct CellResult {
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
                     TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
 
-/// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
-/// times (the metrics of every cell; diverged when the estimate left every scale); elapsed_ns is
-/// the time its steps took. Instantiated for the plants' dimensions, 1 and 2.
-template <int N>
-EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
-                                    const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
-                                    double elapsed_ns, CellWorkspace& workspace);
-
 /// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
 /// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.
 void set_error_metrics(const CaseSpec& spec, std::span<const double> t, std::span<const double> e1,
