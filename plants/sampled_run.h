@@ -14,6 +14,8 @@
 //
 // The controller is fed either the true state (as in the paper's example, so every estimator
 // sees the same samples), or one estimator's output (to show the separation of Remark 1).
+//
+// A run given a StopRequest (stop_request.h) ends with RunStopped when the request is set.
 
 #include <cmath>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "stobench/estimators/estimator.h"
 #include "stobench/plants/input_disturbance.h"
 #include "stobench/plants/sensor.h"
+#include "stobench/plants/stop_request.h"
 #include "stobench/plants/truth_simulator.h"
 
 namespace stobench {
@@ -69,7 +72,8 @@ namespace detail {
 template <MechanicalPlant Plant, class Controller, class StateForController, class InputApplied>
 SampledRun<Plant::kDim> sample_closed_loop(const Plant& plant, const Controller& controller,
                                            const Estimate<Plant::kDim>& x0, const SamplingOptions& options,
-                                           StateForController&& state_for_controller, InputApplied&& input_applied) {
+                                           StateForController&& state_for_controller, InputApplied&& input_applied,
+                                           const StopRequest& stop) {
   constexpr int N = Plant::kDim;
   options.validate();
   const long count = options.sample_count();
@@ -82,6 +86,7 @@ SampledRun<Plant::kDim> sample_closed_loop(const Plant& plant, const Controller&
   Sensor<N> sensor(options.sensor);
   double instant = 0.0;  // t'_k
   for (long k = 0; k < count; ++k) {
+    stop.check_at_sample(static_cast<std::size_t>(k));
     const double t = static_cast<double>(k) * options.delta;
     const Estimate<N> x{truth.q(), truth.qdot()};
     const Vec<N> y = sensor.measure(instant, x.q);
@@ -107,11 +112,12 @@ SampledRun<Plant::kDim> sample_closed_loop(const Plant& plant, const Controller&
 /// The controller is fed the true state; the samples can then be given to every estimator.
 template <MechanicalPlant Plant, class Controller>
 SampledRun<Plant::kDim> simulate_sampled(const Plant& plant, const Controller& controller,
-                                         const Estimate<Plant::kDim>& x0, const SamplingOptions& options) {
+                                         const Estimate<Plant::kDim>& x0, const SamplingOptions& options,
+                                         const StopRequest& stop = {}) {
   return detail::sample_closed_loop(
       plant, controller, x0, options,
       [](double, const Vec<Plant::kDim>&, const Estimate<Plant::kDim>& x) -> const Estimate<Plant::kDim>& { return x; },
-      [](const Vec<Plant::kDim>&) {});
+      [](const Vec<Plant::kDim>&) {}, stop);
 }
 
 /// The controller is fed the estimator's output, which runs inside the loop; its estimates are
@@ -119,7 +125,8 @@ SampledRun<Plant::kDim> simulate_sampled(const Plant& plant, const Controller& c
 template <MechanicalPlant Plant, class Controller, Estimator E>
 SampledRun<Plant::kDim> simulate_with_estimate_feedback(const Plant& plant, const Controller& controller,
                                                         const Estimate<Plant::kDim>& x0, const SamplingOptions& options,
-                                                        E& estimator, const Estimate<Plant::kDim>& xhat0) {
+                                                        E& estimator, const Estimate<Plant::kDim>& xhat0,
+                                                        const StopRequest& stop = {}) {
   estimator.reset(xhat0);
   std::vector<Estimate<Plant::kDim>> fed_back;
   fed_back.reserve(options.sample_count());
@@ -129,7 +136,7 @@ SampledRun<Plant::kDim> simulate_with_estimate_feedback(const Plant& plant, cons
         fed_back.push_back(estimator.update(t, y));
         return fed_back.back();
       },
-      [&](const Vec<Plant::kDim>& u) { estimator.propagate(u); });
+      [&](const Vec<Plant::kDim>& u) { estimator.propagate(u); }, stop);
   run.fed_back = std::move(fed_back);
   return run;
 }

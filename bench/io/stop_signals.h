@@ -1,8 +1,9 @@
 #pragma once
-// SIGINT and SIGTERM as a stop request for a long command: the first asks it to stop after the
-// work in progress (what it finished is kept, and it exits with the shell's code for that signal,
-// 128 + its number: 130 for SIGINT, 143 for SIGTERM); a second one stops the process at once with
-// that code, for the work in progress may take long and what was finished is already on disk
+// SIGINT and SIGTERM as a stop request for a long command: the first sets the flag the running
+// work looks at every few thousand samples (stobench/plants/stop_request.h), so a study drops the
+// cells in progress within milliseconds, keeps the finished ones, and exits with the shell's code
+// for that signal, 128 + its number: 130 for SIGINT, 143 for SIGTERM. A second one stops the
+// process at once with that code, for what was finished is already on disk
 // (write_file_atomically's temporaries are removed by the next run).
 
 #include <atomic>

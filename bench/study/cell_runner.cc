@@ -112,7 +112,8 @@ struct TrueStateRun {
 /// (bench/registry/plant_registry.h) share its instantiations.
 template <NominalModel Model>
 EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, AnyEstimator<Model>& estimator,
-                                const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace) {
+                                const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace,
+                                const StopRequest& stop) {
   constexpr int N = Model::kDim;
   using Clock = std::chrono::steady_clock;
   return std::visit(
@@ -122,7 +123,12 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         estimates.resize(samples.size());
         e.reset(initial_estimate_of<N>(spec, samples.front().y));
         const auto start = Clock::now();
-        for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
+        // In blocks, so that the step loop itself carries no check of the stop request.
+        for (std::size_t begin = 0; begin < samples.size(); begin += StopRequest::kSamplesBetweenChecks) {
+          stop.throw_if_requested();
+          const std::size_t end = std::min(samples.size(), begin + StopRequest::kSamplesBetweenChecks);
+          for (std::size_t k = begin; k < end; ++k) estimates[k] = e.step(samples[k]);
+        }
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
         EstimatorOutcome out = evaluate_estimates<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
         out.rejected_measurements = e.rejected_measurements();
@@ -134,7 +140,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
 
 template <class Plant, class Controller>
 CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& controller, int grid_index,
-                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace) {
+                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace, const StopRequest& stop) {
   constexpr int N = Plant::kDim;
   using Model = PlantNominalModel<ModelPlantOf<Plant>>;
   using Clock = std::chrono::steady_clock;
@@ -154,8 +160,8 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
       // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
       // the samples simulate_sampled would give with this seed.
-      grid_run = truth_cache->get<SampledRun<N>>(grid_index,
-                                                 [&] { return simulate_sampled(plant, controller, x0, sampling); });
+      grid_run = truth_cache->get<SampledRun<N>>(
+          grid_index, [&] { return simulate_sampled(plant, controller, x0, sampling, stop); });
       Sensor<N> sensor(sampling.sensor);
       buffers.samples.resize(grid_run->samples.size());
       for (std::size_t k = 0; k < grid_run->samples.size(); ++k) {
@@ -164,7 +170,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       }
       shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth};
     } else {
-      own_run = simulate_sampled(plant, controller, x0, sampling);
+      own_run = simulate_sampled(plant, controller, x0, sampling, stop);
       shared = TrueStateRun<N>{&own_run->samples, &own_run->truth};
     }
   }
@@ -175,13 +181,13 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
     // study with its message, prefixed by its place in the scenario.
     try {
       if (shared) {
-        cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace));
+        cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace, stop));
       } else {
         cell.estimators.push_back(std::visit(
             [&](auto& e) {
               const Estimate<N> xhat0 = initial_estimate_of<N>(spec, x0.q);  // y(0) = q(0) before any noise
               const auto start = Clock::now();
-              SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0);
+              SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0, stop);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
               EstimatorOutcome out =
                   evaluate_estimates<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
@@ -312,12 +318,12 @@ RecordedEstimates run_on_recorded(const CaseSpec& c, const EstimatorSpec& spec, 
 }
 
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,
-                    CellWorkspace* workspace) {
+                    CellWorkspace* workspace, const StopRequest& stop) {
   CellWorkspace local;
   CellWorkspace& w = workspace ? *workspace : local;
   CellResult cell = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
     return run_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index, seed,
-                     truth_cache, w);
+                     truth_cache, w, stop);
   });
   cell.grid_index = grid_index;
   cell.replicate = replicate;

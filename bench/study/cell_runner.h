@@ -12,6 +12,7 @@
 #include "bench/metrics/error_metrics.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_workspace.h"
+#include "stobench/plants/stop_request.h"
 
 namespace stobench {
 
@@ -53,9 +54,11 @@ struct CellResult {
 };
 
 /// truth_cache (shared by the cells of one study) and workspace (one per thread) are optional:
-/// the result is the same without them, only slower (bench/study/cell_workspace.h).
+/// the result is the same without them, only slower (bench/study/cell_workspace.h). A set stop
+/// request ends the cell with RunStopped within StopRequest::kSamplesBetweenChecks samples.
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
-                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
+                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr,
+                    const StopRequest& stop = {});
 
 /// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
 /// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.

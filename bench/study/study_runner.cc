@@ -144,11 +144,13 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
       const Task t = tasks[i];
       try {
         CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
-                                   &truth_cache, &workspace);
+                                   &truth_cache, &workspace, StopRequest(options.stop));
         cell.fingerprint = s.fingerprint;
         write_file_atomically(cell_file(dir.string(), t.grid, t.replicate), to_json(cell).dump() + "\n");
         ++finished;
         progress.advance();
+      } catch (const RunStopped&) {
+        return;  // the cell in progress is dropped; the finished ones are on disk
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!first_error) first_error = std::current_exception();

@@ -35,7 +35,9 @@ struct StudyOptions {
   int threads = 0;  ///< 0: every hardware thread
   Shard shard{};
   ProgressStyle progress = ProgressStyle::kNone;  ///< how the cells done show on standard error
-  const std::atomic<bool>* stop = nullptr;        ///< set (e.g. by SIGINT) to stop after the cells running now
+  const std::atomic<bool>* stop =
+      nullptr;  ///< set (e.g. by SIGINT): the running cells stop within StopRequest::kSamplesBetweenChecks samples and
+                ///< are dropped, the finished ones kept
 };
 
 struct StudyOutcome {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -128,6 +129,26 @@ TEST(SampledRun, SameSeedSameNoisySamples) {
     differ += a.samples[i].y[0] != c.samples[i].y[0];
   }
   EXPECT_GT(differ, 90);
+}
+
+TEST(SampledRun, AStopRequestEndsTheRunWithinOneBlockOfSamples) {
+  // The controller sets the flag at sample 5000 of 20001; the loop looks at it every
+  // StopRequest::kSamplesBetweenChecks = 4096 samples, so it throws at sample 8192, the next
+  // look, having called the controller 8192 times: never earlier, never later.
+  std::atomic<bool> stop{false};
+  long calls = 0;
+  const auto controller = [&](double, const Vec<1>&, const Vec<1>&) {
+    if (++calls == 5000) stop = true;
+    return Vec<1>(0.0);
+  };
+  const SamplingOptions options{.delta = 1e-4, .duration = 2.0};
+  EXPECT_THROW(simulate_sampled(kFreeMass, controller, Estimate<1>{}, options, StopRequest(&stop)), RunStopped);
+  EXPECT_EQ(calls, 2 * static_cast<long>(StopRequest::kSamplesBetweenChecks));
+  // A flag never set leaves the run whole.
+  const std::atomic<bool> never{false};
+  EXPECT_EQ(simulate_sampled(kFreeMass, StepInput<1>{.amplitude = 0.0}, Estimate<1>{}, options, StopRequest(&never))
+                .samples.size(),
+            20001u);
 }
 
 TEST(OpenLoopInputs, ChirpFrequencyAndMultisineMatchTheirFormulas) {

@@ -444,16 +444,21 @@ int exit_code_of(pid_t child) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST_F(HostileUse, SigtermStopsAfterTheCellInProgressWithCode143) {
-  // SIGTERM exited 130, SIGINT's code, before.
+TEST_F(HostileUse, SigtermStopsTheCellInProgressWithCode143KeepingTheFinishedOnes) {
+  // SIGTERM exited 130, SIGINT's code, and waited for the cell in progress (about 2 s), before.
   const std::string path = write("term.json", long_cells_study("term").dump());
   const pid_t child = start_run(path, dir_ / "out");
   ASSERT_GT(child, 0);
   const fs::path study = dir_ / "out" / "term";
-  while (!fs::exists(study / "scenario.json")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(wait_for_cells(study / "cells", 1));  // the second cell is running now
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto sent = std::chrono::steady_clock::now();
   ::kill(child, SIGTERM);
   EXPECT_EQ(exit_code_of(child), 143);
+  // A cell is 2e6 samples (about 2 s here, more under the sanitizers); the stop request is seen
+  // every 4096 samples (StopRequest::kSamplesBetweenChecks), a few milliseconds.
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::milliseconds(1000))
+      << "SIGTERM waited for the cell in progress";
   EXPECT_FALSE(fs::exists(study / "table.json"));
   const testing::CommandResult resumed = testing::run_command(run_line(path));
   EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
