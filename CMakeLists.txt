@@ -83,9 +83,12 @@ if(STOBENCH_SANITIZE)
   target_link_options(stobench_options INTERFACE -fsanitize=${sanitizers})
 endif()
 if(STOBENCH_FUZZ)
-  # One build serves the sanitizer suite and the fuzzers: every library carries the fuzzers'
-  # coverage instrumentation (the sanitizer runtime stubs it out in the test binaries).
-  target_compile_options(stobench_options INTERFACE -fsanitize=fuzzer-no-link)
+  # One build serves the sanitizer suite and the fuzzers: the fuzzers' coverage instrumentation
+  # goes only into the sources they feed (tests/fuzz/coverage_allowlist.txt), so the rest of the
+  # suite runs at the speed of a plain sanitizer build (the sanitizer runtime stubs the hooks out
+  # in the test binaries).
+  target_compile_options(stobench_options INTERFACE -fsanitize=fuzzer-no-link
+                         -fsanitize-coverage-allowlist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_allowlist.txt)
 endif()
 
 # The heavy third-party headers, precompiled once and reused by every target (REUSE_FROM needs

@@ -13,6 +13,12 @@
 
 namespace stobench {
 
+/// A cell's JSON, as its file holds it.
+nlohmann::json to_json(const CellResult& cell);
+/// Reads a cell's JSON back, checking each field's type and range (errors name path and the
+/// JSON path); parse_cell adds the checks against the study.
+CellResult cell_from_json(const nlohmann::json& j, const std::string& path);
+
 /// study_dir/cells/g<G>_r<R>.json
 std::string cell_file(const std::string& study_dir, int grid, int replicate);
 

@@ -68,8 +68,4 @@ void set_error_metrics(const CaseSpec& spec, std::span<const double> t, std::spa
 /// The chattering measure of EstimatorOutcome on one coordinate's signals, from index `from`.
 double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from);
 
-nlohmann::json to_json(const CellResult& cell);
-/// Reads a cell file's JSON back (errors name path).
-CellResult cell_from_json(const nlohmann::json& j, const std::string& path);
-
 }  // namespace stobench

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
 #include "tests/support/run_command.h"
