@@ -23,7 +23,13 @@ bash "$repo/scripts/install_deps.sh"
 
 werror=OFF
 if [ "${CI:-}" = "true" ]; then werror=ON; fi
-cmake -S "$repo" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DSTOBENCH_WERROR="$werror" "${cmake_args[@]}" >/dev/null
+# Ninja for a new build directory: it compiles a target's sources while the libraries it links are
+# still being built, where make waits for them, which keeps both of CI's cores busy. A directory
+# configured before keeps its generator.
+generator=()
+if [ ! -f "$build_dir/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+cmake -S "$repo" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DSTOBENCH_WERROR="$werror" \
+  "${cmake_args[@]}" >/dev/null
 if [ ${#targets[@]} -gt 0 ]; then
   cmake --build "$build_dir" --parallel "$(nproc)" --target "${targets[@]}"
 else

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 STOBENCH_DEBIAN_PACKAGES=(
-  cmake g++ make pkg-config git
+  cmake ninja-build g++ make pkg-config git
   libeigen3-dev libceres-dev libbenchmark-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-scipy
