@@ -10,16 +10,15 @@
 
 namespace stobench {
 
-void ScenarioKnowledge::validate() const {
-  require_positive(delta, "knowledge.delta");
-  require_non_negative(noise_std, "knowledge.noise_std");
-  require_positive(f_plus, "knowledge.f_plus");
-  require_positive(acceleration_bound, "knowledge.acceleration_bound");
-  require_positive(initial_position_spread, "knowledge.initial_position_spread");
-  require_positive(initial_velocity_spread, "knowledge.initial_velocity_spread");
-  require(std::isfinite(condition5_q) && condition5_q > 0.0 && condition5_q < 1.0,
-          "knowledge.condition5_q must lie strictly between 0 and 1, got " + describe_value(condition5_q));
+namespace {
+
+// Each rule checks the knowledge it reads, and only that: a model-free rule needs no f+.
+void require_f_plus(const ScenarioKnowledge& k) { require_positive(k.f_plus, "knowledge.f_plus"); }
+void require_acceleration_bound(const ScenarioKnowledge& k) {
+  require_positive(k.acceleration_bound, "knowledge.acceleration_bound");
 }
+
+}  // namespace
 
 double sampling_bandwidth(double delta) {
   require_positive(delta, "sampling_bandwidth: delta");
@@ -28,6 +27,7 @@ double sampling_bandwidth(double delta) {
 
 double effective_noise_std(const ScenarioKnowledge& k, double unknown_acceleration_bound) {
   require_positive(unknown_acceleration_bound, "effective_noise_std: unknown acceleration bound");
+  require_non_negative(k.noise_std, "knowledge.noise_std");
   const double omega_s = sampling_bandwidth(k.delta);
   return std::max(k.noise_std, unknown_acceleration_bound / (omega_s * omega_s));
 }
@@ -37,22 +37,24 @@ double observer_bandwidth(const ScenarioKnowledge& k, double unknown_acceleratio
 }
 
 SuperTwistingGains super_twisting_rule(const ScenarioKnowledge& k) {
-  k.validate();
+  require_f_plus(k);
+  require(std::isfinite(k.condition5_q) && k.condition5_q > 0.0 && k.condition5_q < 1.0,
+          "knowledge.condition5_q must lie strictly between 0 and 1, got " + describe_value(k.condition5_q));
   return design_gains_condition5(k.f_plus, k.condition5_q);
 }
 
 LuenbergerDesign luenberger_rule(const ScenarioKnowledge& k) {
-  k.validate();
+  require_f_plus(k);
   return {observer_bandwidth(k, k.f_plus), std::numbers::sqrt2 / 2.0};
 }
 
 HighGainDesign high_gain_rule(const ScenarioKnowledge& k) {
-  k.validate();
+  require_f_plus(k);
   return {2.0, 1.0, 1.0 / observer_bandwidth(k, k.f_plus)};
 }
 
 KalmanDesign kalman_rule(const ScenarioKnowledge& k, int kinematic_order) {
-  k.validate();
+  require_acceleration_bound(k);
   require(kinematic_order == 2 || kinematic_order == 3, "kalman_rule: kinematic_order must be 2 or 3");
   const double sigma = effective_noise_std(k, k.acceleration_bound);
   const double omega = observer_bandwidth(k, k.acceleration_bound);
@@ -61,7 +63,9 @@ KalmanDesign kalman_rule(const ScenarioKnowledge& k, int kinematic_order) {
 }
 
 EkfDesign ekf_rule(const ScenarioKnowledge& k, bool augment_friction) {
-  k.validate();
+  require_f_plus(k);
+  require_positive(k.initial_position_spread, "knowledge.initial_position_spread");
+  require_positive(k.initial_velocity_spread, "knowledge.initial_velocity_spread");
   const double sigma = effective_noise_std(k, k.f_plus);
   const double omega = observer_bandwidth(k, k.f_plus);
   EkfDesign d;
@@ -78,7 +82,7 @@ EkfDesign ekf_rule(const ScenarioKnowledge& k, bool augment_friction) {
 }
 
 double levant_rule(const ScenarioKnowledge& k) {
-  k.validate();
+  require_acceleration_bound(k);
   return k.acceleration_bound;
 }
 

@@ -38,13 +38,11 @@ namespace stobench {
 struct ScenarioKnowledge {
   double delta = 1e-5;                   ///< sampling interval δ [s]
   double noise_std = 0.0;                ///< σ of the position measurement noise
-  double f_plus = 0.0;                   ///< bound on what the nominal model leaves out [position/s²]
-  double acceleration_bound = 0.0;       ///< bound on |q̈| [position/s²], for model-free estimators
+  double f_plus = 0.0;                   ///< bound on what the nominal model leaves out [position/s²]; 0: unknown
+  double acceleration_bound = 0.0;       ///< bound on |q̈| [position/s²], for model-free estimators; 0: unknown
   double initial_position_spread = 1.0;  ///< standard deviation of the initial position error
   double initial_velocity_spread = 1.0;  ///< standard deviation of the initial velocity error
   double condition5_q = 0.1;             ///< q of condition (5), for the super-twisting rule
-
-  void validate() const;
 };
 
 /// ω_s = 2π / (20 δ).
@@ -54,8 +52,9 @@ double effective_noise_std(const ScenarioKnowledge& k, double unknown_accelerati
 /// ω = sqrt(B / σ_eff).
 double observer_bandwidth(const ScenarioKnowledge& k, double unknown_acceleration_bound);
 
-// Each rule validates the knowledge and gives one value per parameter, the same for every
-// coordinate (bench/registry/tuned_params.h writes them in the form a scenario's "params" takes).
+// Each rule checks the knowledge it reads, and only that (a model-free rule needs no f+; which rule
+// reads which is bench/registry/rule_knowledge.h), and gives one value per parameter, the same for
+// every coordinate (bench/registry/tuned_params.h writes them in the form a scenario's "params" takes).
 
 struct LuenbergerDesign {
   double omega_n = 0.0;  ///< ωn [1/s]

@@ -13,7 +13,9 @@
 #include "bench/io/provenance.h"
 #include "bench/io/stop_signals.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/registry/input_catalogue.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/registry/rule_knowledge.h"
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
@@ -90,7 +92,23 @@ void merge_shards(const std::vector<std::string>& shard_dirs, const std::string&
 
 void print_catalogue(const char* title, const std::vector<std::pair<std::string, std::string>>& entries) {
   std::printf("%s:\n", title);
-  for (const auto& [name, line] : entries) std::printf("  %-18s %s\n", name.c_str(), line.c_str());
+  for (const auto& [name, line] : entries) std::printf("  %-24s %s\n", name.c_str(), line.c_str());
+}
+
+/// Each rule with the knowledge keys it reads ("params": {"rule": ..., KEY: value}).
+std::vector<std::pair<std::string, std::string>> rule_catalogue() {
+  std::vector<std::pair<std::string, std::string>> rules;
+  for (std::string_view name : estimator_names()) {
+    rules.emplace_back("default/" + std::string(name), describe_rule_knowledge(rule_knowledge(name)));
+  }
+  rules.emplace_back("condition5", "super_twisting only: f_plus; optional: q, lambda_safety");
+  return rules;
+}
+
+std::vector<std::pair<std::string, std::string>> knowledge_catalogue() {
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const KnowledgeKey& key : knowledge_keys()) keys.emplace_back(key.name, key.meaning);
+  return keys;
 }
 
 }  // namespace
@@ -138,12 +156,20 @@ void add_run_commands(CLI::App& app) {
   report->callback(
       [report_table, report_format] { std::cout << render_table(load_table(*report_table), *report_format); });
 
-  CLI::App* list = app.add_subcommand("list", "list the plants, controllers and estimators a scenario can name");
+  CLI::App* list = app.add_subcommand("list",
+                                      "list the plants, laws, controllers, sensor imperfections, disturbance terms, "
+                                      "estimators and rules a scenario can name");
   list->callback([] {
     print_catalogue("plants", plant_catalogue());
     print_catalogue("friction laws", friction_law_catalogue());
     print_catalogue("controllers", controller_catalogue());
+    print_catalogue("sensor imperfections (\"measurement\")", input_catalogue(sensor_imperfections()));
+    print_catalogue("noise kinds (\"measurement.noise.kind\")", input_catalogue(noise_kinds()));
+    print_catalogue("disturbance terms (\"disturbance.terms[i].kind\"; \"enters_as\": force | acceleration)",
+                    input_catalogue(disturbance_term_kinds()));
     print_catalogue("estimators", estimator_catalogue());
+    print_catalogue("tuning rules", rule_catalogue());
+    print_catalogue("rule knowledge keys", knowledge_catalogue());
     print_catalogue("metrics", {{"convergence_time", "first time after which the error stays in its band"},
                                 {"peak", "largest error over the run (peaking)"},
                                 {"rms_after_convergence", "RMS error from the convergence time on"},

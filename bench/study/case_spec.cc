@@ -1,11 +1,15 @@
 #include "bench/study/case_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <string_view>
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/registry/input_catalogue.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/registry/rule_knowledge.h"
 #include "bench/registry/tuned_params.h"
 #include "bench/study/cell_runner.h"
 #include "stobench/estimators/gain_design.h"
@@ -55,18 +59,27 @@ double measurement_std_of(const SensorOptions& s) {
   return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude + r * r / 12.0);
 }
 
+/// A knowledge key the rule `rule` of estimator `name` needs: its error names the rule, the key and its path.
+JsonInputError missing_knowledge(const JsonObjectReader& r, std::string_view key, const std::string& rule,
+                                 const std::string& name, const std::string& reads) {
+  return JsonInputError(r.child_path(std::string(key)),
+                        "missing; the \"" + rule + "\" rule of " + name + " needs it (it reads " + reads + ")");
+}
+
 /// {"rule": "default", what the scenario knows...}: the estimator's parameters by its tuning rule
 /// (estimators/tuning_rules.h), with δ from the sampling and, unless given, the noise level from
-/// the measurement section (so a sweep of the noise retunes every rule with it).
+/// the measurement section (so a sweep of the noise retunes every rule with it). The rule demands
+/// the keys it needs (bench/registry/rule_knowledge.h); a key another rule reads is accepted, so one
+/// knowledge block serves every estimator.
 nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, const SamplingOptions& sampling,
                               const std::string& path) {
-  const double delta = sampling.delta;
   JsonObjectReader r(j, path);
   const std::string rule = r.choice("rule", {"default", "condition5"}, "");
   if (rule == "condition5") {
     // The super-twisting gains of condition (5) from f+ and q (gain_design.h), α = 3 f+.
     if (name != "super_twisting")
       throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
+    if (!r.has("f_plus")) throw missing_knowledge(r, "f_plus", rule, name, "f_plus; optional: q, lambda_safety");
     const double f_plus = r.positive_number("f_plus");
     const double q = r.number("q", 0.1);
     const double safety = r.number("lambda_safety", 1.1);
@@ -78,16 +91,21 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
       throw JsonInputError(path, e.what());
     }
   }
-  ScenarioKnowledge k;
-  k.delta = delta;
-  k.noise_std = r.non_negative_number("noise_std", measurement_std_of(sampling.sensor));
-  k.f_plus = r.non_negative_number("f_plus", k.f_plus);
-  k.acceleration_bound = r.non_negative_number("acceleration_bound", k.acceleration_bound);
-  k.initial_position_spread = r.positive_number("initial_position_spread", k.initial_position_spread);
-  k.initial_velocity_spread = r.positive_number("initial_velocity_spread", k.initial_velocity_spread);
-  k.condition5_q = r.positive_number("condition5_q", k.condition5_q);
-  r.finish();
   require_known_estimator(name, path.substr(0, path.rfind('.')) + ".name");
+  const RuleKnowledge needs = rule_knowledge(name);
+  ScenarioKnowledge k;
+  k.delta = sampling.delta;
+  k.noise_std = measurement_std_of(sampling.sensor);
+  for (const KnowledgeKey& key : knowledge_keys()) {
+    const std::string key_name(key.name);
+    if (!r.optional(key_name)) {  // marked read: a misspelt key is then told its "did you mean"
+      if (std::find(needs.required.begin(), needs.required.end(), key.name) != needs.required.end())
+        throw missing_knowledge(r, key.name, rule, name, describe_rule_knowledge(needs));
+      continue;
+    }
+    k.*key.field = key.zero_allowed ? r.non_negative_number(key_name, 0.0) : r.positive_number(key_name);
+  }
+  r.finish();
   try {
     return tuned_params(name, k);
   } catch (const std::invalid_argument& e) {
@@ -101,7 +119,7 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   SensorOptions s;
   if (const nlohmann::json* n = r.optional("noise")) {
     JsonObjectReader nr(*n, r.child_path("noise"));
-    const std::string kind = nr.choice("kind", {"none", "gaussian", "uniform", "sinusoidal"}, "");
+    const std::string kind = nr.choice("kind", kind_names(noise_kinds()), "");
     if (kind == "gaussian") s.noise = MeasurementNoise::gaussian(nr.positive_number("std"));
     if (kind == "uniform") s.noise = MeasurementNoise::uniform(nr.positive_number("bound"));
     if (kind == "sinusoidal") {
@@ -146,7 +164,7 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
 /// One term of a disturbance: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
 DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
   JsonObjectReader r(j, path);
-  const std::string kind = r.choice("kind", {"constant", "sinusoid", "step", "ramp"}, "");
+  const std::string kind = r.choice("kind", kind_names(disturbance_term_kinds()), "");
   DisturbanceTerm term;
   if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
   if (kind == "sinusoid") {

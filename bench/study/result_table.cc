@@ -205,9 +205,9 @@ nlohmann::json check_table(nlohmann::json table, const std::string& source_name)
     const nlohmann::json& parameters = row.required("parameters");
     if (!parameters.is_object()) throw JsonInputError(row.child_path("parameters"), "expected an object");
     for (const auto& [path, value] : parameters.items()) {
-      if (!value.is_number())
+      if (!value.is_number() && !value.is_string())
         throw JsonInputError(row.child_path("parameters") + "[\"" + path + "\"]",
-                             "expected the number of the swept parameter, got " + json_snippet(value));
+                             "expected the number or the category of the swept parameter, got " + json_snippet(value));
     }
     row.string("estimator");
     if (const nlohmann::json* p = row.optional("estimator_params"); p && !p->is_object() && !p->is_null()) {
@@ -266,7 +266,8 @@ std::string table_markdown(const nlohmann::json& table) {
       if (!point.empty()) {
         out << "**grid point " << g << ":**";
         for (std::size_t i = 0; i < point.size(); ++i) {
-          out << (i ? ", " : " ") << point[i].name << " = " << nlohmann::json(point[i].value).dump();
+          out << (i ? ", " : " ") << point[i].name << " = "
+              << (point[i].value.is_string() ? point[i].value.get<std::string>() : point[i].value.dump());
           if (!point[i].unit.empty()) out << " " << point[i].unit;
         }
         out << "\n\n";

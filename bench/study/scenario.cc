@@ -21,22 +21,34 @@ constexpr std::size_t kMaxSweepIndexDigits = 6;
 struct SweepAxis {
   std::string path;
   nlohmann::json::json_pointer pointer;
-  std::vector<double> values;
+  std::vector<nlohmann::json> values;  ///< numbers, or strings for a categorical axis
 };
 
-std::vector<double> number_list(const nlohmann::json& spec, const std::string& path) {
-  if (!spec.is_array()) throw JsonInputError(path, "expected a list of numbers, got " + json_snippet(spec));
+/// A list of numbers, or of strings: a categorical axis (a friction law, a discretization, an estimator).
+std::vector<nlohmann::json> value_list(const nlohmann::json& spec, const std::string& path) {
+  if (!spec.is_array()) {
+    throw JsonInputError(path, "expected a list of numbers or of strings, got " + json_snippet(spec));
+  }
   if (spec.empty()) throw JsonInputError(path, "empty sweep: give at least one value");
-  std::vector<double> values;
-  for (std::size_t i = 0; i < spec.size(); ++i)
-    values.push_back(read_number(spec[i], path + "[" + std::to_string(i) + "]"));
+  const bool categorical = spec.front().is_string();
+  std::vector<nlohmann::json> values;
+  for (std::size_t i = 0; i < spec.size(); ++i) {
+    const std::string at = path + "[" + std::to_string(i) + "]";
+    if (!categorical) {
+      values.emplace_back(read_number(spec[i], at));
+    } else if (spec[i].is_string()) {
+      values.push_back(spec[i]);
+    } else {
+      throw JsonInputError(at, "expected a string, as the axis's first value is, got " + json_snippet(spec[i]));
+    }
+  }
   return values;
 }
 
-/// An axis is a list of numbers, or an object of "values" (a list) or "from", "to", "count" and
-/// "spacing", with an optional "label" and "unit" that name the axis in figures and tables.
-std::vector<double> read_axis_values(const nlohmann::json& spec, const std::string& path) {
-  if (spec.is_array()) return number_list(spec, path);
+/// An axis is a list of numbers or strings, or an object of "values" (a list) or "from", "to", "count"
+/// and "spacing", with an optional "label" and "unit" that name the axis in figures and tables.
+std::vector<nlohmann::json> read_axis_values(const nlohmann::json& spec, const std::string& path) {
+  if (spec.is_array()) return value_list(spec, path);
   JsonObjectReader r(spec, path);
   r.string("label", "");
   r.string("unit", "");
@@ -44,7 +56,7 @@ std::vector<double> read_axis_values(const nlohmann::json& spec, const std::stri
     if (r.has("from") || r.has("to") || r.has("count") || r.has("spacing"))
       throw JsonInputError(r.child_path("values"), "give either \"values\" or \"from\", \"to\" and \"count\"");
     r.finish();
-    return number_list(*values, r.child_path("values"));
+    return value_list(*values, r.child_path("values"));
   }
   const double from = r.number("from"), to = r.number("to");
   const long count = r.integer("count", 0, 1, kMaxGridPoints);
@@ -54,7 +66,7 @@ std::vector<double> read_axis_values(const nlohmann::json& spec, const std::stri
   if (spacing == "log" && !(from > 0 && to > 0)) {
     throw JsonInputError(path, "a log spacing needs from > 0 and to > 0");
   }
-  std::vector<double> values;
+  std::vector<nlohmann::json> values;
   for (long i = 0; i < count; ++i) {
     const double s = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
     // The end points are exact, so a swept value reads as written.
@@ -66,14 +78,18 @@ std::vector<double> read_axis_values(const nlohmann::json& spec, const std::stri
   return values;
 }
 
-/// The paths of every numeric leaf, for "did you mean" on a misspelt sweep path.
-void numeric_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
-  if (j.is_number()) out.push_back(prefix);
+/// The paths of every leaf of the type of `like` (number or string), for "did you mean" on a misspelt
+/// sweep path.
+void leaf_paths(const nlohmann::json& j, const nlohmann::json& like, const std::string& prefix,
+                std::vector<std::string>& out) {
+  if (j.is_number() == like.is_number() && j.is_string() == like.is_string() && !j.is_structured()) {
+    out.push_back(prefix);
+  }
   if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) numeric_paths(v, prefix.empty() ? k : prefix + "." + k, out);
+    for (const auto& [k, v] : j.items()) leaf_paths(v, like, prefix.empty() ? k : prefix + "." + k, out);
   }
   if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) numeric_paths(j[i], prefix + "[" + std::to_string(i) + "]", out);
+    for (std::size_t i = 0; i < j.size(); ++i) leaf_paths(j[i], like, prefix + "[" + std::to_string(i) + "]", out);
   }
 }
 
@@ -185,15 +201,18 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     const std::string sweep_path = top.child_path("sweep");
     if (!sweep->is_object()) throw JsonInputError(sweep_path, "expected an object of {\"path\": [values...]}");
     if (sweep->empty()) throw JsonInputError(sweep_path, "empty sweep: remove it, or name at least one parameter");
-    std::vector<std::string> known;
-    numeric_paths(base, "", known);
     for (const auto& [path, values] : sweep->items()) {
       const std::string where = sweep_path + "[\"" + path + "\"]";
       SweepAxis axis{path, sweep_path_pointer(path, where), read_axis_values(values, where)};
-      // A swept field must be in the scenario with a number (its value when not swept), so a
-      // misspelt path is caught here rather than silently adding a key.
-      if (!base.contains(axis.pointer) || !base.at(axis.pointer).is_number()) {
-        std::string message = "no numeric field \"" + path + "\" in the scenario (give it a value there to sweep it)";
+      // A swept field must be in the scenario with a value of the axis's type (its value when not
+      // swept), so a misspelt path is caught here rather than silently adding a key.
+      const nlohmann::json& like = axis.values.front();
+      if (!base.contains(axis.pointer) || base.at(axis.pointer).is_number() != like.is_number() ||
+          base.at(axis.pointer).is_string() != like.is_string()) {
+        std::string message = std::string("no ") + (like.is_string() ? "string" : "numeric") + " field \"" + path +
+                              "\" in the scenario (give it a value there to sweep it)";
+        std::vector<std::string> known;
+        leaf_paths(base, like, "", known);
         if (auto near = closest_match(path, known)) message += " (did you mean \"" + *near + "\"?)";
         throw JsonInputError(where, message);
       }
@@ -210,28 +229,36 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   for (std::size_t g = 0; g < total; ++g) {
     GridPoint point{{}, base};
     std::size_t rest = g;
-    std::vector<std::pair<std::string, double>> reversed;
+    std::vector<std::pair<std::string, nlohmann::json>> reversed;
     for (std::size_t a = axes.size(); a-- > 0;) {
-      const double v = axes[a].values[rest % axes[a].values.size()];
+      nlohmann::json v = axes[a].values[rest % axes[a].values.size()];
       rest /= axes[a].values.size();
       // An integer field stays an integer where the value is whole (a count swept as 1, 2, 4).
-      const bool integer_field =
-          base.at(axes[a].pointer).is_number_integer() && std::floor(v) == v && std::abs(v) < 9.007199254740992e15;
-      point.scenario[axes[a].pointer] =
-          integer_field ? nlohmann::json(static_cast<std::int64_t>(v)) : nlohmann::json(v);
+      if (v.is_number() && base.at(axes[a].pointer).is_number_integer()) {
+        const double x = v.get<double>();
+        if (std::floor(x) == x && std::abs(x) < 9.007199254740992e15) v = static_cast<std::int64_t>(x);
+      }
+      point.scenario[axes[a].pointer] = v;
       reversed.emplace_back(axes[a].path, v);
     }
     point.overrides.assign(reversed.rbegin(), reversed.rend());
     std::string where = root;
     if (!axes.empty()) where = source_name + " (grid point " + std::to_string(g) + "): $";
+    // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
     const CaseSpec c = parse_case(point.scenario, where);
     check_case(c);
     check_cell_cost(c, where);
+    std::vector<std::string> labels;
+    for (const EstimatorSpec& e : c.estimators) labels.push_back(e.label);
+    if (g == 0) s.estimator_labels = labels;
+    if (labels != s.estimator_labels) {
+      // A swept estimator name without a label would name the rows of every grid point by the first.
+      throw JsonInputError(where + ".estimators",
+                           "the estimators' labels change across the grid; give a swept "
+                           "estimator a \"label\" of its own");
+    }
     s.grid.push_back(std::move(point));
   }
-  // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
-  for (const EstimatorSpec& e : parse_case(s.grid.front().scenario, root).estimators)
-    s.estimator_labels.push_back(e.label);
   return s;
 }
 

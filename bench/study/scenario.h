@@ -12,7 +12,8 @@
 //     "seeds":       {"base": 1, "count": 10},
 //     "estimators":  [{"name": "super_twisting", "label": "sto", "params": {...}}, ...],
 //     "metrics":     {"position_band": 1e-6, "velocity_band": 5e-3},
-//     "sweep":       {"sampling.delta": [1e-3, 1e-4], "measurement.noise.sigma": {"from": 0, "to": 1e-3, "count": 5}}
+//     "sweep":       {"sampling.delta": [1e-3, 1e-4], "measurement.noise.sigma": {"from": 0, "to": 1e-3, "count": 5},
+//                     "plant.friction.law": ["coulomb_viscous", "stribeck"]}
 //   }
 //
 // The sweep is a grid: the Cartesian product of its entries, in the order of their paths. Each
@@ -30,8 +31,8 @@ inline constexpr const char* kScenarioSchema = "stobench/scenario/v1";
 
 /// One point of the sweep grid: the values put in place, and the resulting scenario.
 struct GridPoint {
-  std::vector<std::pair<std::string, double>> overrides;  ///< (path, value), in sweep order
-  nlohmann::json scenario;                                ///< the scenario at this point, without "sweep"
+  std::vector<std::pair<std::string, nlohmann::json>> overrides;  ///< (path, number or category), in sweep order
+  nlohmann::json scenario;                                        ///< the scenario at this point, without "sweep"
 };
 
 struct Scenario {

@@ -137,7 +137,7 @@ std::vector<GridValue> grid_values(const nlohmann::json& table, const nlohmann::
     // A list of values names nothing; an object axis may carry a label and a unit.
     const std::string label = scenario_string(table, {"sweep", path, "label"});
     const std::string unit = scenario_string(table, {"sweep", path, "unit"});
-    values.push_back({label.empty() ? path : label, unit, value.get<double>()});
+    values.push_back({label.empty() ? path : label, unit, value});
   }
   return values;
 }

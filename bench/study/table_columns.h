@@ -58,7 +58,7 @@ std::string converged_text(const nlohmann::json& row);
 struct GridValue {
   std::string name;
   std::string unit;
-  double value;
+  nlohmann::json value;  ///< a number, or the category of a categorical axis
 };
 
 /// The swept parameters of ROW's grid point, named from TABLE's scenario, in grid order.

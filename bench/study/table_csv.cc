@@ -39,7 +39,8 @@ std::string table_csv(const nlohmann::json& table) {
   out << "\r\n";
   for (const nlohmann::json& row : rows) {
     out << row.at("grid_index").get<int>();
-    for (const GridValue& g : grid_values(table, row)) out << "," << csv_number(nlohmann::json(g.value));
+    for (const GridValue& g : grid_values(table, row))
+      out << "," << (g.value.is_string() ? csv_field(g.value.get<std::string>()) : csv_number(g.value));
     out << "," << csv_field(row.at("estimator").get<std::string>()) << "," << row.at("runs").get<long>() << ","
         << row.at("diverged_runs").get<long>() << "," << csv_number(row.at("converged_fraction"));
     for (const TableColumn& c : columns) {

@@ -122,7 +122,9 @@ std::string table_latex(const nlohmann::json& table) {
       if (!point.empty()) {
         out << "\\multicolumn{" << width << "}{l}{";
         for (std::size_t i = 0; i < point.size(); ++i) {
-          out << (i ? ", " : "") << latex_escape(point[i].name) << " = " << latex_number(point[i].value);
+          out << (i ? ", " : "") << latex_escape(point[i].name) << " = "
+              << (point[i].value.is_string() ? latex_escape(point[i].value.get<std::string>())
+                                             : latex_number(point[i].value));
           if (!point[i].unit.empty()) out << "~" << latex_escape(point[i].unit);
         }
         out << "} \\\\\n";
