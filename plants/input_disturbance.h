@@ -34,18 +34,26 @@ struct DisturbanceTerm {
   static DisturbanceTerm step(double h, double t0) { return {.kind = Kind::kStep, .amplitude = h, .time = t0}; }
   static DisturbanceTerm ramp(double s, double t0) { return {.kind = Kind::kRamp, .amplitude = s, .time = t0}; }
 
-  double operator()(double t) const {
+  double operator()(double t) const { return derivative(t, 0); }
+
+  /// d^order/dt^order of the term at t, order 0, 1 or 2 (a step's and a ramp's on either side of t0).
+  double derivative(double t, int order) const {
     switch (kind) {
-      case Kind::kSinusoid:
-        return amplitude * std::sin(frequency * t + phase);
+      case Kind::kSinusoid: {
+        const double angle = frequency * t + phase;
+        if (order == 0) return amplitude * std::sin(angle);
+        if (order == 1) return amplitude * frequency * std::cos(angle);
+        return -amplitude * frequency * frequency * std::sin(angle);
+      }
       case Kind::kStep:
-        return t >= time ? amplitude : 0.0;
+        return order == 0 && t >= time ? amplitude : 0.0;
       case Kind::kRamp:
-        return t >= time ? amplitude * (t - time) : 0.0;
+        if (t < time || order == 2) return 0.0;
+        return order == 0 ? amplitude * (t - time) : amplitude;
       case Kind::kConstant:
         break;
     }
-    return amplitude;
+    return order == 0 ? amplitude : 0.0;
   }
 
   void validate() const {

@@ -52,7 +52,8 @@ stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_kn
                   bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc)
 stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc
-                  bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc)
+                  bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc
+                  bench/study/signal_plant_test.cc bench/study/model_parameters_test.cc)
 stobench_add_test(super_twisting_step_test estimators/super_twisting_step_test.cc)
 stobench_add_test(discretization_study_test bench/experiments/discretization_study_test.cc)
 stobench_add_test(log_csv_test identification/log_csv_test.cc LIBS identification)

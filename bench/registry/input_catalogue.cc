@@ -1,5 +1,7 @@
 #include "bench/registry/input_catalogue.h"
 
+#include "bench/io/json_reader.h"
+
 namespace stobench {
 
 const std::vector<InputKind>& noise_kinds() {
@@ -37,6 +39,39 @@ const std::vector<InputKind>& disturbance_term_kinds() {
       {"ramp", {"slope", "time"}, "s (t - t0) for t >= t0, else 0; t0 = 0 by default"},
   };
   return kinds;
+}
+
+namespace {
+
+/// One term: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
+DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
+  JsonObjectReader r(j, path);
+  const std::string kind = r.choice("kind", kind_names(disturbance_term_kinds()), "");
+  DisturbanceTerm term;
+  if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
+  if (kind == "sinusoid") {
+    term = DisturbanceTerm::sinusoid(r.number("amplitude"), r.number("frequency"), r.number("phase", 0.0));
+  }
+  if (kind == "step") term = DisturbanceTerm::step(r.number("height"), r.number("time"));
+  if (kind == "ramp") term = DisturbanceTerm::ramp(r.number("slope"), r.number("time", 0.0));
+  r.finish();
+  return term;
+}
+
+}  // namespace
+
+std::vector<DisturbanceTerm> read_disturbance_terms(const nlohmann::json& terms, const std::string& path) {
+  if (!terms.is_array()) {
+    throw JsonInputError(path,
+                         "expected an array of terms, e.g. [{\"kind\": \"sinusoid\", \"amplitude\": 0.5, "
+                         "\"frequency\": 2}], got " +
+                             json_snippet(terms));
+  }
+  std::vector<DisturbanceTerm> out;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    out.push_back(read_disturbance_term(terms[i], path + "[" + std::to_string(i) + "]"));
+  }
+  return out;
 }
 
 std::vector<std::string> kind_names(const std::vector<InputKind>& kinds) {

@@ -10,6 +10,7 @@
 // "model.mismatch.friction" gives other levels; the estimator types are instantiated once per
 // plant family, and only the truth simulation once per (family, law).
 
+#include <algorithm>
 #include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,11 +20,13 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/any_controller.h"
+#include "bench/registry/input_catalogue.h"
 #include "stobench/plants/coulomb_viscous_friction.h"
 #include "stobench/plants/lugre_friction.h"
 #include "stobench/plants/mass_spring.h"
 #include "stobench/plants/nominal_model.h"
 #include "stobench/plants/pendulum.h"
+#include "stobench/plants/signal_plant.h"
 #include "stobench/plants/stick_slip_rig.h"
 #include "stobench/plants/stribeck_friction.h"
 #include "stobench/plants/two_link_arm.h"
@@ -34,7 +37,10 @@ inline std::vector<std::pair<std::string, std::string>> plant_catalogue() {
   return {{"pendulum", "the paper's pendulum (Section 4) with viscous + Coulomb friction (optional stiction), n = 1"},
           {"mass_spring", "a mass on a spring to ground with joint friction (any law): a stick-slip oscillator, n = 1"},
           {"stick_slip_rig", "a mass pulled through a spring at constant velocity: the classic stick-slip rig, n = 1"},
-          {"two_link_arm", "a two-link planar arm in a vertical plane with per-joint friction (any law), n = 2"}};
+          {"two_link_arm", "a two-link planar arm in a vertical plane with per-joint friction (any law), n = 2"},
+          {"signal",
+           "q(t) = a sum of terms (constant, sinusoid, ramp), its derivatives exact; estimators run with a "
+           "zero model and controller none, n = 1"}};
 }
 
 inline std::vector<std::pair<std::string, std::string>> friction_law_catalogue() {
@@ -137,6 +143,8 @@ TwoLinkArm coulomb_twin(const BasicTwoLinkArm<L>& p) {
   return t;
 }
 inline Pendulum coulomb_twin(const Pendulum& p) { return p; }
+/// A signal is observed with a zero model: a unit mass with no force (q̈ = u = 0).
+inline MassSpring coulomb_twin(const SignalPlant&) { return {.mass = 1.0, .stiffness = 0.0, .joint_friction = {}}; }
 
 template <class Plant>
 using ModelPlantOf = decltype(coulomb_twin(std::declval<const Plant&>()));
@@ -163,6 +171,60 @@ auto with_joint_frictions(Plant p, const nlohmann::json& j, const std::string& p
   return p;
 }
 
+/// The physical parameters of each model plant by the names its plant's JSON gives them (visit_plant
+/// reads the same names, describe() writes them): what "model.mismatch.parameters" may set.
+inline std::vector<std::pair<std::string, double*>> named_parameters(Pendulum& p) {
+  return {{"mass", &p.mass}, {"gravity", &p.gravity}, {"length", &p.length}, {"inertia", &p.inertia}};
+}
+inline std::vector<std::pair<std::string, double*>> named_parameters(MassSpring& p) {
+  return {{"mass", &p.mass}, {"stiffness", &p.stiffness}};
+}
+inline std::vector<std::pair<std::string, double*>> named_parameters(StickSlipRig& p) {
+  return {{"mass", &p.mass},
+          {"stiffness", &p.stiffness},
+          {"drive_velocity", &p.drive_velocity},
+          {"drive_start", &p.drive_start}};
+}
+inline std::vector<std::pair<std::string, double*>> named_parameters(TwoLinkArm& p) {
+  return {{"mass1", &p.mass1},       {"mass2", &p.mass2},       {"length1", &p.length1},
+          {"length2", &p.length2},   {"center1", &p.center1},   {"center2", &p.center2},
+          {"inertia1", &p.inertia1}, {"inertia2", &p.inertia2}, {"gravity", &p.gravity}};
+}
+
+/// The model plant with the values of "model.mismatch.parameters" in place ({"mass1": 1.0,
+/// "length1": 1.0}), named as the true plant names its own parameters (the signal plant has none);
+/// an unknown name is refused with the known ones.
+template <class Plant, class ModelPlant>
+ModelPlant with_model_parameters(const Plant& plant, ModelPlant model, const nlohmann::json& values,
+                                 const std::string& path) {
+  const nlohmann::json description = plant.describe();
+  std::vector<std::pair<std::string, double*>> known;
+  std::vector<std::string> names;
+  for (const auto& [name, field] : named_parameters(model)) {
+    if (!description.contains(name)) continue;
+    known.emplace_back(name, field);
+    names.push_back(name);
+  }
+  if (!values.is_object()) {
+    throw JsonInputError(path, "expected an object of the model's parameter values, e.g. {\"" +
+                                   (names.empty() ? std::string("mass") : names.front()) + "\": 1.0}, got " +
+                                   json_snippet(values));
+  }
+  for (const auto& [name, value] : values.items()) {
+    const auto it = std::find_if(known.begin(), known.end(), [&](const auto& k) { return k.first == name; });
+    if (it == known.end()) {
+      std::string message =
+          "unknown parameter \"" + name + "\" of the " + description.at("plant").get<std::string>() + " plant";
+      if (auto near = closest_match(name, names)) message += " (did you mean \"" + *near + "\"?)";
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw JsonInputError(path + "." + name, message + "; its parameters: " + (list.empty() ? "none" : list));
+    }
+    *it->second = read_number(value, path + "." + name);
+  }
+  return validated_at(model, path);
+}
+
 /// The model plant with its inertia set to J ("model.mismatch.inertia", e.g. an identified J):
 /// the pendulum's inertia, the mass of a mass-spring or of the stick-slip rig. The arm's mass
 /// matrix depends on q through several parameters, so one number cannot set it.
@@ -178,17 +240,29 @@ Plant with_model_inertia(Plant p, double j, const std::string& path) {
   }
 }
 
-/// The estimator's nominal model of plant: its Coulomb twin, with the friction levels of
-/// mismatch_friction when given (one object or an array of n, coulomb_viscous) and the inertia
-/// of mismatch_inertia when given, scaled by the mismatch's parameter fraction (nominal_model.h).
+/// What "model.mismatch" puts in place of the model plant's own values, before its parameter fraction
+/// scales them all.
+struct ModelOverrides {
+  nlohmann::json parameters;  ///< {"name": value} by the plant's parameter names (null: none)
+  std::string parameters_path;
+  nlohmann::json friction;  ///< Coulomb-viscous levels, one object or an array of n (null: the plant's)
+  std::string friction_path;
+  std::optional<double> inertia;  ///< a one-joint plant's inertia (null: the plant's)
+  std::string inertia_path;
+};
+
+/// The estimator's nominal model of plant: its Coulomb twin, with the named parameters, the friction
+/// levels (one object or an array of n, coulomb_viscous) and the inertia of the overrides when given,
+/// scaled by the mismatch's parameter fraction (nominal_model.h).
 template <class Plant>
 PlantNominalModel<ModelPlantOf<Plant>> estimator_model(const Plant& plant, const NominalTerms& terms,
-                                                       const ModelMismatch& mismatch,
-                                                       const nlohmann::json& mismatch_friction,
-                                                       const std::string& friction_path,
-                                                       std::optional<double> mismatch_inertia,
-                                                       const std::string& inertia_path) {
+                                                       const ModelMismatch& mismatch, const ModelOverrides& overrides) {
   ModelPlantOf<Plant> twin = coulomb_twin(plant);
+  if (!overrides.parameters.is_null()) {
+    twin = with_model_parameters(plant, twin, overrides.parameters, overrides.parameters_path);
+  }
+  const nlohmann::json& mismatch_friction = overrides.friction;
+  const std::string& friction_path = overrides.friction_path;
   if (!mismatch_friction.is_null()) {
     const auto check_law = [&](const nlohmann::json& f, const std::string& at) {
       friction_law_name(f, at, {"coulomb_viscous"});
@@ -202,7 +276,7 @@ PlantNominalModel<ModelPlantOf<Plant>> estimator_model(const Plant& plant, const
     }
     twin = with_joint_frictions(twin, mismatch_friction, friction_path);
   }
-  if (mismatch_inertia) twin = with_model_inertia(twin, *mismatch_inertia, inertia_path);
+  if (overrides.inertia) twin = with_model_inertia(twin, *overrides.inertia, overrides.inertia_path);
   return mismatched_nominal_model(twin, terms, mismatch);
 }
 
@@ -242,6 +316,10 @@ decltype(auto) visit_plant(const nlohmann::json& plant_json, const std::string& 
     r.finish();
     return f(validated_at(plant, path));
   };
+  if (type == "signal") {
+    if (friction) throw JsonInputError(friction_path, "a signal plant has no friction; remove the key");
+    return finish(SignalPlant{.terms = read_disturbance_terms(r.required("terms"), r.child_path("terms"))});
+  }
   if (type == "pendulum") {
     law_name({"coulomb_viscous"});  // the paper's pendulum keeps its law
     const Pendulum d = Pendulum::paper();

@@ -17,7 +17,7 @@
 namespace stobench {
 namespace {
 
-/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "friction", "inertia"}.
+/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "parameters", "friction", "inertia"}.
 NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, EstimatorSpec& spec) {
   NominalTerms terms;
   if (!j) return terms;
@@ -25,10 +25,13 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
   if (const nlohmann::json* m = r.optional("mismatch")) {
     JsonObjectReader mr(*m, r.child_path("mismatch"));
     spec.mismatch.parameter_fraction = mr.number("parameter_fraction", 0.0);
-    if (const nlohmann::json* f = mr.optional("friction")) spec.mismatch_friction = *f;
-    spec.mismatch_friction_path = mr.child_path("friction");
-    if (mr.has("inertia")) spec.mismatch_inertia = mr.positive_number("inertia");
-    spec.mismatch_inertia_path = mr.child_path("inertia");
+    ModelOverrides& o = spec.model_overrides;
+    if (const nlohmann::json* p = mr.optional("parameters")) o.parameters = *p;
+    o.parameters_path = mr.child_path("parameters");
+    if (const nlohmann::json* f = mr.optional("friction")) o.friction = *f;
+    o.friction_path = mr.child_path("friction");
+    if (mr.has("inertia")) o.inertia = mr.positive_number("inertia");
+    o.inertia_path = mr.child_path("inertia");
     mr.finish();
     validated_at(spec.mismatch, r.child_path("mismatch"));
   }
@@ -161,21 +164,6 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   return validated_at(s, path);
 }
 
-/// One term of a disturbance: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
-DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
-  JsonObjectReader r(j, path);
-  const std::string kind = r.choice("kind", kind_names(disturbance_term_kinds()), "");
-  DisturbanceTerm term;
-  if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
-  if (kind == "sinusoid") {
-    term = DisturbanceTerm::sinusoid(r.number("amplitude"), r.number("frequency"), r.number("phase", 0.0));
-  }
-  if (kind == "step") term = DisturbanceTerm::step(r.number("height"), r.number("time"));
-  if (kind == "ramp") term = DisturbanceTerm::ramp(r.number("slope"), r.number("time", 0.0));
-  r.finish();
-  return term;
-}
-
 /// One joint's disturbance: {"enters_as": "force" | "acceleration", "terms": [...]}, or the first form,
 /// {"bias": b, "amplitude": a, "frequency": ω}: Δ(t) = b + a sin(ω t) as a force.
 JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::string& path) {
@@ -188,16 +176,7 @@ JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::stri
     return d;
   }
   d.as_acceleration = r.choice("enters_as", {"force", "acceleration"}, "force") == "acceleration";
-  const nlohmann::json& terms = r.required("terms");
-  if (!terms.is_array()) {
-    throw JsonInputError(r.child_path("terms"),
-                         "expected an array of terms, e.g. [{\"kind\": \"sinusoid\", \"amplitude\": 0.5, "
-                         "\"frequency\": 2}], got " +
-                             json_snippet(terms));
-  }
-  for (std::size_t i = 0; i < terms.size(); ++i) {
-    d.terms.push_back(read_disturbance_term(terms[i], r.child_path("terms") + "[" + std::to_string(i) + "]"));
-  }
+  d.terms = read_disturbance_terms(r.required("terms"), r.child_path("terms"));
   r.finish();
   return d;
 }
@@ -375,12 +354,33 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   return c;
 }
 
+namespace {
+
+/// A signal plant takes no input and no disturbance (q(t) is the signal), and its truth starts on the signal.
+void check_signal_case(const SignalPlant& signal, const CaseSpec& spec) {
+  if (spec.controller.at("type") != "none") {
+    throw JsonInputError(spec.controller_path + ".type", "a signal plant takes no input; give {\"type\": \"none\"}");
+  }
+  if (!spec.sampling.disturbance.joints.empty()) {
+    throw JsonInputError(spec.disturbance_path,
+                         "a signal plant takes no disturbance (q(t) is the signal); add the terms to plant.terms");
+  }
+  try {
+    signal.check_initial_state(0.0, Vec<1>(spec.q0[0]), Vec<1>(spec.qdot0[0]));
+  } catch (const std::invalid_argument& e) {
+    throw JsonInputError(spec.initial_state_path, e.what());
+  }
+}
+
+}  // namespace
+
 void check_case(const CaseSpec& spec) {
   visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
     using Plant = std::decay_t<decltype(plant)>;
     constexpr int N = Plant::kDim;
     make_controller(spec.controller, spec.controller_path, plant);
     initial_state<N>(spec);
+    if constexpr (std::is_same_v<Plant, SignalPlant>) check_signal_case(plant, spec);
     const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
     if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
       throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +

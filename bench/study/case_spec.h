@@ -23,15 +23,12 @@ struct InitialEstimateSpec {
 };
 
 struct EstimatorSpec {
-  std::string name;                  ///< a name of estimator_names()
-  std::string label;                 ///< unique within the scenario; defaults to the name
-  nlohmann::json params;             ///< the estimator's parameters (a "rule" already resolved), read by make_estimator
-  NominalTerms model_terms;          ///< which plant terms the estimator's model contains
-  ModelMismatch mismatch;            ///< the model's parameters off by a fraction
-  nlohmann::json mismatch_friction;  ///< the model's Coulomb-viscous levels (null: the plant's, plant_registry.h)
-  std::string mismatch_friction_path;
-  std::optional<double> mismatch_inertia;  ///< the model's inertia (null: the plant's, plant_registry.h)
-  std::string mismatch_inertia_path;
+  std::string name;                ///< a name of estimator_names()
+  std::string label;               ///< unique within the scenario; defaults to the name
+  nlohmann::json params;           ///< the estimator's parameters (a "rule" already resolved), read by make_estimator
+  NominalTerms model_terms;        ///< which plant terms the estimator's model contains
+  ModelMismatch mismatch;          ///< the model's parameters off by a fraction
+  ModelOverrides model_overrides;  ///< the model's named parameters, friction levels, inertia (plant_registry.h)
   InitialEstimateSpec initial_estimate;
   std::string path;  ///< its JSON path (the list element), for error messages
 };
@@ -100,8 +97,7 @@ Estimate<N> initial_estimate_of(const EstimatorSpec& e, const Vec<N>& y0) {
 /// The estimator's nominal model of plant (plant_registry.h's estimator_model).
 template <class Plant>
 auto model_of(const Plant& plant, const EstimatorSpec& e) {
-  return estimator_model(plant, e.model_terms, e.mismatch, e.mismatch_friction, e.mismatch_friction_path,
-                         e.mismatch_inertia, e.mismatch_inertia_path);
+  return estimator_model(plant, e.model_terms, e.mismatch, e.model_overrides);
 }
 
 /// Builds everything the case names (plant, controller, estimators) without simulating, so that
