@@ -183,12 +183,13 @@ TEST(TableReport, BadUnitsOrParametersAreErrorsNamingTheirPath) {
           << e.what();
     }
   }
-  // A swept value that is not a number is refused by the reader, before a renderer reads it as one.
+  // A swept value that is neither a number nor a category (a string) is refused by the reader, before a
+  // renderer reads it.
   table = labelled_table();
-  table["rows"][2]["parameters"]["plant.friction.static_friction"] = "1.0";
+  table["rows"][2]["parameters"]["plant.friction.static_friction"] = true;
   try {
     parse_table(table.dump(), "t.json");
-    ADD_FAILURE() << "a row with a string parameter was accepted";
+    ADD_FAILURE() << "a row with a boolean parameter was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("$.rows[2].parameters[\"plant.friction.static_friction\"]"), std::string::npos)
         << e.what();
