@@ -1,11 +1,15 @@
 #include "bench/study/case_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <string_view>
 
 #include "bench/io/json_reader.h"
 #include "bench/registry/estimator_set.h"
+#include "bench/registry/input_catalogue.h"
 #include "bench/registry/plant_registry.h"
+#include "bench/registry/rule_knowledge.h"
 #include "bench/registry/tuned_params.h"
 #include "bench/study/cell_runner.h"
 #include "stobench/estimators/gain_design.h"
@@ -13,7 +17,7 @@
 namespace stobench {
 namespace {
 
-/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "friction", "inertia"}.
+/// "model": the NominalTerms keys, and "mismatch": {"parameter_fraction", "parameters", "friction", "inertia"}.
 NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, EstimatorSpec& spec) {
   NominalTerms terms;
   if (!j) return terms;
@@ -21,10 +25,13 @@ NominalTerms read_model_terms(const nlohmann::json* j, const std::string& path, 
   if (const nlohmann::json* m = r.optional("mismatch")) {
     JsonObjectReader mr(*m, r.child_path("mismatch"));
     spec.mismatch.parameter_fraction = mr.number("parameter_fraction", 0.0);
-    if (const nlohmann::json* f = mr.optional("friction")) spec.mismatch_friction = *f;
-    spec.mismatch_friction_path = mr.child_path("friction");
-    if (mr.has("inertia")) spec.mismatch_inertia = mr.positive_number("inertia");
-    spec.mismatch_inertia_path = mr.child_path("inertia");
+    ModelOverrides& o = spec.model_overrides;
+    if (const nlohmann::json* p = mr.optional("parameters")) o.parameters = *p;
+    o.parameters_path = mr.child_path("parameters");
+    if (const nlohmann::json* f = mr.optional("friction")) o.friction = *f;
+    o.friction_path = mr.child_path("friction");
+    if (mr.has("inertia")) o.inertia = mr.positive_number("inertia");
+    o.inertia_path = mr.child_path("inertia");
     mr.finish();
     validated_at(spec.mismatch, r.child_path("mismatch"));
   }
@@ -55,18 +62,27 @@ double measurement_std_of(const SensorOptions& s) {
   return std::sqrt(random * random + 0.5 * n.sine_amplitude * n.sine_amplitude + r * r / 12.0);
 }
 
+/// A knowledge key the rule `rule` of estimator `name` needs: its error names the rule, the key and its path.
+JsonInputError missing_knowledge(const JsonObjectReader& r, std::string_view key, const std::string& rule,
+                                 const std::string& name, const std::string& reads) {
+  return JsonInputError(r.child_path(std::string(key)),
+                        "missing; the \"" + rule + "\" rule of " + name + " needs it (it reads " + reads + ")");
+}
+
 /// {"rule": "default", what the scenario knows...}: the estimator's parameters by its tuning rule
 /// (estimators/tuning_rules.h), with δ from the sampling and, unless given, the noise level from
-/// the measurement section (so a sweep of the noise retunes every rule with it).
+/// the measurement section (so a sweep of the noise retunes every rule with it). The rule demands
+/// the keys it needs (bench/registry/rule_knowledge.h); a key another rule reads is accepted, so one
+/// knowledge block serves every estimator.
 nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, const SamplingOptions& sampling,
                               const std::string& path) {
-  const double delta = sampling.delta;
   JsonObjectReader r(j, path);
   const std::string rule = r.choice("rule", {"default", "condition5"}, "");
   if (rule == "condition5") {
     // The super-twisting gains of condition (5) from f+ and q (gain_design.h), α = 3 f+.
     if (name != "super_twisting")
       throw JsonInputError(r.child_path("rule"), "\"condition5\" is a rule of super_twisting only");
+    if (!r.has("f_plus")) throw missing_knowledge(r, "f_plus", rule, name, "f_plus; optional: q, lambda_safety");
     const double f_plus = r.positive_number("f_plus");
     const double q = r.number("q", 0.1);
     const double safety = r.number("lambda_safety", 1.1);
@@ -78,16 +94,21 @@ nlohmann::json params_by_rule(const std::string& name, const nlohmann::json& j, 
       throw JsonInputError(path, e.what());
     }
   }
-  ScenarioKnowledge k;
-  k.delta = delta;
-  k.noise_std = r.non_negative_number("noise_std", measurement_std_of(sampling.sensor));
-  k.f_plus = r.non_negative_number("f_plus", k.f_plus);
-  k.acceleration_bound = r.non_negative_number("acceleration_bound", k.acceleration_bound);
-  k.initial_position_spread = r.positive_number("initial_position_spread", k.initial_position_spread);
-  k.initial_velocity_spread = r.positive_number("initial_velocity_spread", k.initial_velocity_spread);
-  k.condition5_q = r.positive_number("condition5_q", k.condition5_q);
-  r.finish();
   require_known_estimator(name, path.substr(0, path.rfind('.')) + ".name");
+  const RuleKnowledge needs = rule_knowledge(name);
+  ScenarioKnowledge k;
+  k.delta = sampling.delta;
+  k.noise_std = measurement_std_of(sampling.sensor);
+  for (const KnowledgeKey& key : knowledge_keys()) {
+    const std::string key_name(key.name);
+    if (!r.optional(key_name)) {  // marked read: a misspelt key is then told its "did you mean"
+      if (std::find(needs.required.begin(), needs.required.end(), key.name) != needs.required.end())
+        throw missing_knowledge(r, key.name, rule, name, describe_rule_knowledge(needs));
+      continue;
+    }
+    k.*key.field = key.zero_allowed ? r.non_negative_number(key_name, 0.0) : r.positive_number(key_name);
+  }
+  r.finish();
   try {
     return tuned_params(name, k);
   } catch (const std::invalid_argument& e) {
@@ -101,7 +122,7 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   SensorOptions s;
   if (const nlohmann::json* n = r.optional("noise")) {
     JsonObjectReader nr(*n, r.child_path("noise"));
-    const std::string kind = nr.choice("kind", {"none", "gaussian", "uniform", "sinusoidal"}, "");
+    const std::string kind = nr.choice("kind", kind_names(noise_kinds()), "");
     if (kind == "gaussian") s.noise = MeasurementNoise::gaussian(nr.positive_number("std"));
     if (kind == "uniform") s.noise = MeasurementNoise::uniform(nr.positive_number("bound"));
     if (kind == "sinusoidal") {
@@ -143,21 +164,6 @@ SensorOptions read_sensor(const nlohmann::json& j, const std::string& path) {
   return validated_at(s, path);
 }
 
-/// One term of a disturbance: {"kind": "constant" | "sinusoid" | "step" | "ramp", its keys}.
-DisturbanceTerm read_disturbance_term(const nlohmann::json& j, const std::string& path) {
-  JsonObjectReader r(j, path);
-  const std::string kind = r.choice("kind", {"constant", "sinusoid", "step", "ramp"}, "");
-  DisturbanceTerm term;
-  if (kind == "constant") term = DisturbanceTerm::constant(r.number("value"));
-  if (kind == "sinusoid") {
-    term = DisturbanceTerm::sinusoid(r.number("amplitude"), r.number("frequency"), r.number("phase", 0.0));
-  }
-  if (kind == "step") term = DisturbanceTerm::step(r.number("height"), r.number("time"));
-  if (kind == "ramp") term = DisturbanceTerm::ramp(r.number("slope"), r.number("time", 0.0));
-  r.finish();
-  return term;
-}
-
 /// One joint's disturbance: {"enters_as": "force" | "acceleration", "terms": [...]}, or the first form,
 /// {"bias": b, "amplitude": a, "frequency": ω}: Δ(t) = b + a sin(ω t) as a force.
 JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::string& path) {
@@ -170,16 +176,7 @@ JointDisturbance read_joint_disturbance(const nlohmann::json& j, const std::stri
     return d;
   }
   d.as_acceleration = r.choice("enters_as", {"force", "acceleration"}, "force") == "acceleration";
-  const nlohmann::json& terms = r.required("terms");
-  if (!terms.is_array()) {
-    throw JsonInputError(r.child_path("terms"),
-                         "expected an array of terms, e.g. [{\"kind\": \"sinusoid\", \"amplitude\": 0.5, "
-                         "\"frequency\": 2}], got " +
-                             json_snippet(terms));
-  }
-  for (std::size_t i = 0; i < terms.size(); ++i) {
-    d.terms.push_back(read_disturbance_term(terms[i], r.child_path("terms") + "[" + std::to_string(i) + "]"));
-  }
+  d.terms = read_disturbance_terms(r.required("terms"), r.child_path("terms"));
   r.finish();
   return d;
 }
@@ -357,12 +354,33 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   return c;
 }
 
+namespace {
+
+/// A signal plant takes no input and no disturbance (q(t) is the signal), and its truth starts on the signal.
+void check_signal_case(const SignalPlant& signal, const CaseSpec& spec) {
+  if (spec.controller.at("type") != "none") {
+    throw JsonInputError(spec.controller_path + ".type", "a signal plant takes no input; give {\"type\": \"none\"}");
+  }
+  if (!spec.sampling.disturbance.joints.empty()) {
+    throw JsonInputError(spec.disturbance_path,
+                         "a signal plant takes no disturbance (q(t) is the signal); add the terms to plant.terms");
+  }
+  try {
+    signal.check_initial_state(0.0, Vec<1>(spec.q0[0]), Vec<1>(spec.qdot0[0]));
+  } catch (const std::invalid_argument& e) {
+    throw JsonInputError(spec.initial_state_path, e.what());
+  }
+}
+
+}  // namespace
+
 void check_case(const CaseSpec& spec) {
   visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
     using Plant = std::decay_t<decltype(plant)>;
     constexpr int N = Plant::kDim;
     make_controller(spec.controller, spec.controller_path, plant);
     initial_state<N>(spec);
+    if constexpr (std::is_same_v<Plant, SignalPlant>) check_signal_case(plant, spec);
     const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
     if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
       throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +
