@@ -47,7 +47,7 @@ stobench_add_test(gain_design_test estimators/gain_design_test.cc)
 stobench_add_test(super_twisting_observer_test estimators/super_twisting_observer_test.cc)
 stobench_add_test(truth_simulator_test plants/truth_simulator_test.cc)
 stobench_add_test(error_metrics_test bench/metrics/error_metrics_test.cc)
-stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc)
+stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc bench/experiments/study_traces_test.cc)
 stobench_add_test(scenario_test bench/study/scenario_test.cc)
 stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc

@@ -19,6 +19,7 @@
 #include "bench/identification/log_estimation.h"
 #include "bench/io/json_document.h"
 #include "bench/io/provenance.h"
+#include "bench/io/trace_csv.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/study/scenario.h"
 #include "stobench/estimators/parameter_checks.h"
@@ -80,29 +81,16 @@ nlohmann::json estimators_scenario(const EstimateCommand& o, const MotionLog& lo
 /// t, the measured q, q̂, q̂̇ and, where there are, the reference velocity and ξ̂, at every stride-th sample.
 std::string trace_csv(const MotionLog& log, const LogEstimatorRun& run,
                       const std::vector<std::vector<double>>* reference, int stride) {
-  std::ostringstream out;
-  out.precision(17);
-  const std::size_t joints = run.q_hat.size();
-  std::vector<std::pair<std::string, const std::vector<std::vector<double>>*>> columns = {
+  const int joints = static_cast<int>(run.q_hat.size());
+  std::vector<std::pair<std::string, const std::vector<std::vector<double>>*>> quantities = {
       {"q", &log.q}, {"q_hat", &run.q_hat}, {"qdot_hat", &run.qdot_hat}};
-  if (reference) columns.emplace_back("qdot_reference", reference);
-  if (!run.unknown_acceleration_hat.empty()) columns.emplace_back("xi_hat", &run.unknown_acceleration_hat);
-  out << 't';
-  for (const auto& [name, values] : columns) {
-    for (std::size_t j = 0; j < joints; ++j) {
-      out << ',' << name;
-      if (joints > 1) out << '_' << j;
-    }
+  if (reference) quantities.emplace_back("qdot_reference", reference);
+  if (!run.unknown_acceleration_hat.empty()) quantities.emplace_back("xi_hat", &run.unknown_acceleration_hat);
+  std::vector<TraceColumn> columns = {{"t", log.t}};
+  for (const auto& [name, values] : quantities) {
+    for (int j = 0; j < joints; ++j) columns.push_back({coordinate_column(name, j, joints), (*values)[j]});
   }
-  out << '\n';
-  for (std::size_t k = 0; k < log.t.size(); k += static_cast<std::size_t>(stride)) {
-    out << log.t[k];
-    for (const auto& [name, values] : columns) {
-      for (std::size_t j = 0; j < joints; ++j) out << ',' << (*values)[j][k];
-    }
-    out << '\n';
-  }
-  return out.str();
+  return columns_csv(columns, static_cast<std::size_t>(stride));
 }
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

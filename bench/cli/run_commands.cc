@@ -32,6 +32,8 @@ struct RunOptions {
   bool quiet = false;
   std::vector<std::string> gains;            ///< tuned-gains files, applied in order
   std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
+  std::vector<std::string> traces;           ///< cells g<G>_r<R> to trace, in place of the scenario's
+  int trace_stride = 0;                      ///< 0: the scenario's (1 without one)
 };
 
 /// Where a table's Markdown goes: beside it, table.json -> table.md.
@@ -56,7 +58,12 @@ void run(const RunOptions& o) {
     const IdentificationUse use = parse_identification_use(text);
     document = apply_identification(document, o.scenario, read_json_file(use.file), use);
   }
-  const Scenario scenario = parse_scenario(document, o.scenario);
+  Scenario scenario = parse_scenario(document, o.scenario);
+  if (!o.traces.empty()) {
+    scenario.traces.cells.clear();
+    for (const std::string& cell : o.traces) scenario.traces.cells.push_back(parse_cell_id(cell, scenario, "--traces"));
+  }
+  if (o.trace_stride > 0) scenario.traces.stride = o.trace_stride;
   StudyOptions options;
   options.out_dir = o.out;
   options.threads = o.threads;
@@ -118,6 +125,13 @@ void add_run_commands(CLI::App& app) {
       "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
       "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
       "`stobench identify` (docs/identification.md)");
+  run_cmd
+      ->add_option("--traces", run_options->traces,
+                   "cells g<G>_r<R> (comma-separated) whose time series to keep in OUT/NAME/traces/, in place of "
+                   "the scenario's \"traces\"; a finished cell without its trace is run again")
+      ->delimiter(',');
+  run_cmd->add_option("--trace-stride", run_options->trace_stride, "keep every k-th sample in a trace")
+      ->check(CLI::Range(1, 1 << 30));
   run_cmd->callback([run_options] { run(*run_options); });
 
   auto merge_dirs = std::make_shared<std::vector<std::string>>();

@@ -247,8 +247,9 @@ CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
   top.string("schema");
   top.string("name");
   top.string("description", "");
-  top.optional("seeds");  // read by parse_scenario
-  top.optional("units");  // read by parse_scenario, for figures and tables
+  top.optional("seeds");   // read by parse_scenario
+  top.optional("units");   // read by parse_scenario, for figures and tables
+  top.optional("traces");  // read by parse_scenario: which cells keep their time series
   // The record of `run --identification` (bench/identification/identification_source.h): what was applied is
   // already in the estimators; kept for the reader.
   top.optional("identification");

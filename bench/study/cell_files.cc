@@ -12,9 +12,9 @@ namespace stobench {
 namespace fs = std::filesystem;
 namespace {
 
-std::string cell_name(int grid, int replicate) {
+std::string cell_name(int grid, int replicate, const char* extension = ".json") {
   char name[64];
-  std::snprintf(name, sizeof name, "g%d_r%d.json", grid, replicate);
+  std::snprintf(name, sizeof name, "g%d_r%d%s", grid, replicate, extension);
   return name;
 }
 
@@ -29,6 +29,10 @@ nlohmann::json reproducible_part(const CellResult& cell) {
 
 std::string cell_file(const std::string& study_dir, int grid, int replicate) {
   return (fs::path(study_dir) / "cells" / cell_name(grid, replicate)).string();
+}
+
+std::string trace_file(const std::string& study_dir, int grid, int replicate) {
+  return (fs::path(study_dir) / "traces" / cell_name(grid, replicate, ".csv")).string();
 }
 
 CellResult parse_cell(const nlohmann::json& document, const Scenario& s, const std::string& path) {

@@ -16,6 +16,9 @@ namespace stobench {
 /// study_dir/cells/g<G>_r<R>.json
 std::string cell_file(const std::string& study_dir, int grid, int replicate);
 
+/// study_dir/traces/g<G>_r<R>.csv: the trace of a traced cell (its provenance beside it, as .json).
+std::string trace_file(const std::string& study_dir, int grid, int replicate);
+
 /// A cell file's document read and checked against the study (errors name path and the JSON
 /// path).
 CellResult parse_cell(const nlohmann::json& document, const Scenario& scenario, const std::string& path);

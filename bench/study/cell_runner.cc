@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "bench/io/json_reader.h"
+#include "bench/io/trace_csv.h"
 #include "bench/metrics/divergence.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
@@ -93,6 +94,33 @@ EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c
   return out;
 }
 
+/// Appends value(k) for every stride-th k < n to trace as column name, in a vector sized once.
+template <class Value>
+void add_trace_column(CellTrace& trace, std::string name, std::size_t n, Value value) {
+  const std::size_t stride = static_cast<std::size_t>(std::max(1, trace.stride));
+  std::vector<double> column((n + stride - 1) / stride);
+  for (std::size_t i = 0; i < column.size(); ++i) column[i] = value(i * stride);
+  trace.names.push_back(std::move(name));
+  trace.columns.push_back(std::move(column));
+}
+
+/// The positions and velocities of x as trace columns PREFIX+q, PREFIX+qdot (per coordinate).
+template <int N>
+void add_trace_states(CellTrace& trace, const std::string& prefix, const char* q, const char* qdot,
+                      const std::vector<Estimate<N>>& x) {
+  for (int j = 0; j < N; ++j)
+    add_trace_column(trace, prefix + coordinate_column(q, j, N), x.size(), [&](std::size_t k) { return x[k].q[j]; });
+  for (int j = 0; j < N; ++j) {
+    add_trace_column(trace, prefix + coordinate_column(qdot, j, N), x.size(),
+                     [&](std::size_t k) { return x[k].qdot[j]; });
+  }
+}
+
+template <int N>
+void add_trace_time(CellTrace& trace, const std::vector<Sample<N>>& samples) {
+  add_trace_column(trace, "t", samples.size(), [&](std::size_t k) { return samples[k].t; });
+}
+
 /// A worker's buffers for plants of N coordinates (CellWorkspace::buffers).
 template <int N>
 struct TypedBuffers {
@@ -112,7 +140,7 @@ struct TrueStateRun {
 /// (bench/registry/plant_registry.h) share its instantiations.
 template <NominalModel Model>
 EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, AnyEstimator<Model>& estimator,
-                                const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace) {
+                                const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace, CellTrace* trace) {
   constexpr int N = Model::kDim;
   using Clock = std::chrono::steady_clock;
   return std::visit(
@@ -125,6 +153,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         for (std::size_t k = 0; k < samples.size(); ++k) estimates[k] = e.step(samples[k]);
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
         EstimatorOutcome out = evaluate_estimates<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
+        if (trace) add_trace_states<N>(*trace, spec.label + ":", "q_hat", "qdot_hat", estimates);
         out.rejected_measurements = e.rejected_measurements();
         out.implicit_fallbacks = implicit_fallbacks_of(e);
         return out;
@@ -134,7 +163,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
 
 template <class Plant, class Controller>
 CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& controller, int grid_index,
-                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace) {
+                     std::uint64_t seed, TruthCache* truth_cache, CellWorkspace& workspace, CellTrace* trace) {
   constexpr int N = Plant::kDim;
   using Model = PlantNominalModel<ModelPlantOf<Plant>>;
   using Clock = std::chrono::steady_clock;
@@ -167,6 +196,10 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
       own_run = simulate_sampled(plant, controller, x0, sampling);
       shared = TrueStateRun<N>{&own_run->samples, &own_run->truth};
     }
+    if (trace) {
+      add_trace_time<N>(*trace, *shared->samples);
+      add_trace_states<N>(*trace, "", "q", "qdot", *shared->truth);
+    }
   }
   for (const EstimatorSpec& spec : c.estimators) {
     AnyEstimator<Model> estimator =
@@ -175,7 +208,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
     // study with its message, prefixed by its place in the scenario.
     try {
       if (shared) {
-        cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace));
+        cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace, trace));
       } else {
         cell.estimators.push_back(std::visit(
             [&](auto& e) {
@@ -185,6 +218,11 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
               EstimatorOutcome out =
                   evaluate_estimates<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
+              if (trace) {  // each estimator closes its own loop, so each has its own truth
+                if (trace->names.empty()) add_trace_time<N>(*trace, run.samples);
+                add_trace_states<N>(*trace, spec.label + ":", "q", "qdot", run.truth);
+                add_trace_states<N>(*trace, spec.label + ":", "q_hat", "qdot_hat", run.fed_back);
+              }
               out.rejected_measurements = e.rejected_measurements();
               out.implicit_fallbacks = implicit_fallbacks_of(e);
               return out;
@@ -312,12 +350,16 @@ RecordedEstimates run_on_recorded(const CaseSpec& c, const EstimatorSpec& spec, 
 }
 
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,
-                    CellWorkspace* workspace) {
+                    CellWorkspace* workspace, CellTrace* trace) {
+  if (trace) {
+    trace->names.clear();
+    trace->columns.clear();
+  }
   CellWorkspace local;
   CellWorkspace& w = workspace ? *workspace : local;
   CellResult cell = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
     return run_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index, seed,
-                     truth_cache, w);
+                     truth_cache, w, trace);
   });
   cell.grid_index = grid_index;
   cell.replicate = replicate;

@@ -52,10 +52,20 @@ struct CellResult {
   std::vector<EstimatorOutcome> estimators;
 };
 
+/// The time series of a traced cell, every stride-th sample: t; the truth q, qdot (for a controller fed
+/// the estimate, each estimator's own closed loop: LABEL:q, LABEL:qdot); each estimator's LABEL:q_hat,
+/// LABEL:qdot_hat (columns of coordinate j get a _j suffix when the plant has more than one).
+struct CellTrace {
+  int stride = 1;  ///< set by the caller
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
 /// truth_cache (shared by the cells of one study) and workspace (one per thread) are optional:
-/// the result is the same without them, only slower (bench/study/cell_workspace.h).
+/// the result is the same without them, only slower (bench/study/cell_workspace.h). With trace, its
+/// columns are filled from the run (after the steps, from the estimates every cell keeps).
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
-                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr);
+                    TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr, CellTrace* trace = nullptr);
 
 /// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
 /// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <regex>
 #include <sstream>
 
 #include "bench/io/json_document.h"
@@ -135,6 +136,52 @@ std::uint64_t replicate_seed(std::uint64_t base, int replicate) {
   return z ^ (z >> 31);
 }
 
+bool TraceSelection::contains(CellId c) const { return std::find(cells.begin(), cells.end(), c) != cells.end(); }
+
+CellId parse_cell_id(const std::string& text, const Scenario& s, const std::string& where) {
+  static const std::regex kCellName("g([0-9]{1,9})_r([0-9]{1,9})");
+  std::smatch m;
+  if (!std::regex_match(text, m, kCellName)) {
+    throw JsonInputError(where, "\"" + text +
+                                    "\" is not a cell; name it g<G>_r<R> (grid point G, replicate R, from 0), " +
+                                    "as its file in cells/ is named, e.g. g0_r0");
+  }
+  const CellId c{std::stoi(m[1]), std::stoi(m[2])};
+  if (c.grid >= static_cast<int>(s.grid.size()) || c.replicate >= s.seed_count) {
+    throw JsonInputError(where, "cell " + text + " is not in study \"" + s.name + "\": it has grid points 0.." +
+                                    std::to_string(s.grid.size() - 1) + " and replicates 0.." +
+                                    std::to_string(s.seed_count - 1));
+  }
+  // The labels name the trace's columns (LABEL:q_hat), so they must stand in a CSV header.
+  for (const std::string& label : s.estimator_labels) {
+    if (label.find_first_of(",\"\r\n") != std::string::npos) {
+      throw JsonInputError(where, "estimator label " + nlohmann::json(label).dump() +
+                                      " cannot name a trace column (no ',', '\"' or line break); rename it to trace "
+                                      "a cell");
+    }
+  }
+  return c;
+}
+
+TraceSelection read_trace_selection(const nlohmann::json& section, const Scenario& s, const std::string& path) {
+  JsonObjectReader r(section, path);
+  TraceSelection traces;
+  const nlohmann::json& cells = r.required("cells");
+  const std::string cells_path = r.child_path("cells");
+  if (!cells.is_array()) throw JsonInputError(cells_path, "expected a list of cells such as [\"g0_r0\"]");
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::string where = cells_path + "[" + std::to_string(i) + "]";
+    if (!cells[i].is_string())
+      throw JsonInputError(where, "expected a cell name such as \"g0_r0\", got " + json_snippet(cells[i]));
+    const CellId c = parse_cell_id(cells[i].get<std::string>(), s, where);
+    if (traces.contains(c)) throw JsonInputError(where, "cell " + cells[i].get<std::string>() + " is named twice");
+    traces.cells.push_back(c);
+  }
+  traces.stride = static_cast<int>(r.integer("stride", 1, 1, 1 << 30));
+  r.finish();
+  return traces;
+}
+
 Scenario parse_scenario(const nlohmann::json& document, const std::string& source_name) {
   const std::string root = source_name + ": $";
   JsonObjectReader top(document, root);
@@ -146,6 +193,7 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   Scenario s;
   s.source = document;
   s.source.erase("fingerprint");
+  s.source.erase("traces");  // what the study writes, not what it computes (TraceSelection)
   s.fingerprint = scenario_fingerprint(s.source);
   if (const nlohmann::json* recorded = top.optional("fingerprint"); recorded && *recorded != s.fingerprint) {
     throw JsonInputError(top.child_path("fingerprint"),
@@ -232,6 +280,8 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
   // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
   for (const EstimatorSpec& e : parse_case(s.grid.front().scenario, root).estimators)
     s.estimator_labels.push_back(e.label);
+  if (const nlohmann::json* traces = top.optional("traces"))
+    s.traces = read_trace_selection(*traces, s, top.child_path("traces"));
   return s;
 }
 

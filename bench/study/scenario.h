@@ -34,14 +34,31 @@ struct GridPoint {
   nlohmann::json scenario;                                ///< the scenario at this point, without "sweep"
 };
 
+/// One cell of a study by its grid point and replicate: "g<G>_r<R>", the name of its cell file.
+struct CellId {
+  int grid = 0;
+  int replicate = 0;
+  bool operator==(const CellId&) const = default;
+};
+
+/// The cells whose time series a study keeps ("traces": {"cells": [...], "stride": N}; `run --traces`):
+/// every stride-th sample's t, the truth and each estimator's estimate (bench/study/study_runner.h).
+/// What a study writes, not what it computes: not part of the fingerprint.
+struct TraceSelection {
+  std::vector<CellId> cells;
+  int stride = 1;
+  bool contains(CellId c) const;
+};
+
 struct Scenario {
   std::string name;
-  nlohmann::json source;        ///< the file as given (without a "fingerprint" key)
+  nlohmann::json source;        ///< the file as given (without the "fingerprint" and "traces" keys)
   std::string fingerprint;      ///< scenario_fingerprint(source): in scenario.json, every cell and the table
   std::vector<GridPoint> grid;  ///< at least one point (no sweep: the scenario itself)
   std::uint64_t base_seed = 1;
   int seed_count = 1;
   std::vector<std::string> estimator_labels;
+  TraceSelection traces;
 };
 
 /// The hash of a scenario in its canonical form (nlohmann's dump: sorted keys, shortest
@@ -52,6 +69,12 @@ std::string scenario_fingerprint(const nlohmann::json& source);
 /// Parses and validates; every error is a JsonInputError whose message starts with the JSON path
 /// (prefixed by source_name). Each grid point is checked by check_case (see case_runner.h).
 Scenario parse_scenario(const nlohmann::json& document, const std::string& source_name);
+
+/// "g<G>_r<R>" as a cell of the study (errors are JsonInputErrors naming where, with the study's range).
+CellId parse_cell_id(const std::string& text, const Scenario& scenario, const std::string& where);
+
+/// The "traces" section of a scenario, read at path, of the study's cells (errors name the JSON path).
+TraceSelection read_trace_selection(const nlohmann::json& section, const Scenario& scenario, const std::string& path);
 
 /// Reads a file (errors name the file, and the line and column of JSON syntax errors).
 Scenario load_scenario(const std::string& path);

@@ -14,6 +14,7 @@
 #include "bench/io/json_reader.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
+#include "bench/io/trace_csv.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_files.h"
 #include "bench/study/result_table.h"
@@ -45,6 +46,7 @@ nlohmann::json recorded_scenario(const Scenario& s) {
 void claim_study_dir(const fs::path& dir, const Scenario& s) {
   remove_stale_temporaries(dir.string());
   remove_stale_temporaries((dir / "cells").string());
+  remove_stale_temporaries((dir / "traces").string());
   const std::string path = (dir / "scenario.json").string();
   if (fs::exists(path)) {
     if (read_json_file(path) != recorded_scenario(s)) {
@@ -70,6 +72,29 @@ void check_outside_shards(const std::string& out_path, const std::vector<std::st
                                   "; write the table outside the shards");
     }
   }
+}
+
+/// The trace of a traced cell (bench/io/trace_csv.h) and, beside it, what it is and where it came from.
+void write_trace(const fs::path& dir, const Scenario& s, const CellResult& cell, const CellTrace& trace) {
+  std::vector<TraceColumn> columns;
+  for (std::size_t i = 0; i < trace.names.size(); ++i) columns.push_back({trace.names[i], trace.columns[i]});
+  const std::string csv = trace_file(dir.string(), cell.grid_index, cell.replicate);
+  write_file_atomically(csv, columns_csv(columns));
+  nlohmann::json parameters = nlohmann::json::object();
+  for (const auto& [path, value] : s.grid[static_cast<std::size_t>(cell.grid_index)].overrides)
+    parameters[path] = value;
+  const nlohmann::json about = {{"schema", kTraceSchema},
+                                {"study", s.name},
+                                {"scenario_fingerprint", s.fingerprint},
+                                {"grid_index", cell.grid_index},
+                                {"replicate", cell.replicate},
+                                {"seed", cell.seed},
+                                {"parameters", parameters},
+                                {"stride", trace.stride},
+                                {"estimators", s.estimator_labels},
+                                {"columns", trace.names},
+                                {"provenance", provenance_json()}};
+  write_file_atomically(fs::path(csv).replace_extension(".json").string(), about.dump(2) + "\n");
 }
 
 }  // namespace
@@ -108,8 +133,12 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   outcome.study_dir = dir.string();
   const long total = static_cast<long>(s.grid.size()) * s.seed_count;
   std::vector<bool> on_disk(static_cast<std::size_t>(total), false);
-  for (const CellOnDisk& c : read_cells(dir.string(), s))
-    on_disk[static_cast<std::size_t>(c.cell.grid_index) * s.seed_count + c.cell.replicate] = true;
+  for (const CellOnDisk& c : read_cells(dir.string(), s)) {
+    // A traced cell without its trace is run again: its cell comes out the same, its trace is written.
+    const bool untraced = s.traces.contains({c.cell.grid_index, c.cell.replicate}) &&
+                          !fs::exists(trace_file(dir.string(), c.cell.grid_index, c.cell.replicate));
+    on_disk[static_cast<std::size_t>(c.cell.grid_index) * s.seed_count + c.cell.replicate] = !untraced;
+  }
   for (long i = options.shard.index; i < total; i += options.shard.count) {
     const Task t{static_cast<int>(i / s.seed_count), static_cast<int>(i % s.seed_count)};
     ++outcome.cells_in_shard;
@@ -143,9 +172,14 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
       if (i >= tasks.size()) return;
       const Task t = tasks[i];
       try {
+        CellTrace trace;
+        trace.stride = s.traces.stride;
+        const bool traced = s.traces.contains({t.grid, t.replicate});
         CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
-                                   &truth_cache, &workspace);
+                                   &truth_cache, &workspace, traced ? &trace : nullptr);
         cell.fingerprint = s.fingerprint;
+        // The trace first: a cell on disk has its trace, unless it was traced only after it ran.
+        if (traced) write_trace(dir, s, cell, trace);
         write_file_atomically(cell_file(dir.string(), t.grid, t.replicate), to_json(cell).dump() + "\n");
         ++finished;
         progress.advance();

@@ -7,6 +7,8 @@
 //   scenario.json      the scenario as given, with its fingerprint (a rerun into the same
 //                      directory must match it)
 //   cells/g<G>_r<R>.json  one finished cell (grid point G, replicate R), with the fingerprint
+//   traces/g<G>_r<R>.csv  the time series of a traced cell (Scenario::traces), every stride-th sample,
+//                      and g<G>_r<R>.json beside it: its study, cell, seed, stride, columns, provenance
 //   table.json         the results table, once every cell is there
 //   .lock              held by the run writing the directory (bench/io/directory_lock.h): a
 //                      second run on it is refused with the holder's pid, not mixed in
@@ -20,6 +22,8 @@
 #include "bench/study/scenario.h"
 
 namespace stobench {
+
+inline constexpr const char* kTraceSchema = "stobench/trace/v1";
 
 /// Shard i of N (0 <= i < N): the cells whose index modulo N is i.
 struct Shard {

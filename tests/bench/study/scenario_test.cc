@@ -150,6 +150,39 @@ TEST(Scenario, AxisMetadataAndUnitsAreChecked) {
   rejects(units, "$.units");
 }
 
+TEST(Scenario, TracesNameCellsOfTheStudyAndAreNotPartOfItsFingerprint) {
+  nlohmann::json j = minimal_scenario();
+  j["seeds"] = {{"base", 1}, {"count", 2}};
+  j["sweep"] = {{"sampling.delta", {1e-4, 2e-4, 4e-4}}};
+  const std::string untraced = parse_scenario(j, "inline").fingerprint;
+  j["traces"] = {{"cells", {"g2_r1", "g0_r0"}}, {"stride", 5}};
+  const Scenario s = parse_scenario(j, "inline");
+  EXPECT_EQ(s.fingerprint, untraced);
+  EXPECT_FALSE(s.source.contains("traces"));
+  ASSERT_EQ(s.traces.cells.size(), 2u);
+  EXPECT_TRUE(s.traces.contains({2, 1}));
+  EXPECT_FALSE(s.traces.contains({1, 2}));
+  EXPECT_EQ(s.traces.stride, 5);
+  // Each refusal names its JSON path and says what a cell is or where the study ends.
+  for (const auto& [traces, fragment] : std::vector<std::pair<nlohmann::json, std::string>>{
+           {{{"cells", {"g3_r0"}}},
+            "$.traces.cells[0]: cell g3_r0 is not in study \"minimal\": it has grid points 0..2"},
+           {{{"cells", {"g0_r2"}}}, "replicates 0..1"},
+           {{{"cells", {"g0_r0", "cell 1"}}}, "$.traces.cells[1]: \"cell 1\" is not a cell; name it g<G>_r<R>"},
+           {{{"cells", {"g0_r0", "g0_r0"}}}, "$.traces.cells[1]: cell g0_r0 is named twice"},
+           {{{"cells", {3}}}, "$.traces.cells[0]: expected a cell name"},
+           {{{"cells", "g0_r0"}}, "$.traces.cells: expected a list"},
+           {{{"cells", {"g0_r0"}}, {"stride", 0}}, "$.traces.stride"},
+           {{{"cells", {"g0_r0"}}, {"every", 2}}, "$.traces.every"}}) {
+    j["traces"] = traces;
+    EXPECT_NE(testing::scenario_error(j).find(fragment), std::string::npos) << testing::scenario_error(j);
+  }
+  j["traces"] = {{"cells", {"g0_r0"}}};
+  j["estimators"][0]["label"] = "a,b";
+  EXPECT_NE(testing::scenario_error(j).find("cannot name a trace column"), std::string::npos)
+      << testing::scenario_error(j);
+}
+
 TEST(Scenario, SweepPathsBecomeJsonPointers) {
   EXPECT_EQ(sweep_path_pointer("sampling.delta", "w").to_string(), "/sampling/delta");
   EXPECT_EQ(sweep_path_pointer("estimators[1].params.alpha", "w").to_string(), "/estimators/1/params/alpha");
