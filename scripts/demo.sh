@@ -61,7 +61,7 @@ else
 fi
 
 # A study is run from scratch in build/studies (a rerun there would resume old cells); only its
-# table and figures are published.
+# table, the traces its scenario keeps and its figures are published.
 publish_study() {
   local scenario="$1" name
   shift
@@ -70,6 +70,8 @@ publish_study() {
   "$stobench" run "$scenario" --out "$build_dir/studies" "$@"
   mkdir -p "results/studies/$name"
   cp "$build_dir/studies/$name/table.json" "$build_dir/studies/$name/table.md" "results/studies/$name/"
+  rm -rf "results/studies/$name/traces"
+  if [ -d "$build_dir/studies/$name/traces" ]; then cp -r "$build_dir/studies/$name/traces" "results/studies/$name/"; fi
   "$python" bench/plots/plot_table.py "results/studies/$name/table.json"
 }
 

@@ -8,6 +8,8 @@ Usage: plot_table.py TABLE.json [OUT_DIR]
   <study>_convergence.{png,pdf}  median velocity convergence time (5-95 % band) and the fraction of
                                  runs that converged, per estimator: against the swept parameter(s)
                                  as above, or one line per estimator without a sweep
+  <study>_trace_g<G>_r<R>.{png,pdf}  of every trace the study kept (traces/ beside the table):
+                                 estimates and errors against time (plot_traces.py)
   figures.md                     one caption per figure, and why a figure is not drawn (a figure
                                  that would carry no information is left out)
 Axis names and units come from the scenario in the table (its sweep's "label" and "unit", its
@@ -19,6 +21,7 @@ import sys
 from pathlib import Path
 
 import figure_style as style
+import plot_traces
 
 
 def value(summary, field):
@@ -173,8 +176,9 @@ def main():
     render(table, Path(sys.argv[2]) if len(sys.argv) == 3 else table_path.parent)
 
 
-def render(table, out):
-    """Draws every figure of TABLE into OUT and writes OUT/figures.md; returns its lines."""
+def render(table, out, traces_dir=None):
+    """Draws every figure of TABLE (and of the traces in TRACES_DIR, by default OUT/traces) into OUT and
+    writes OUT/figures.md; returns its lines."""
     lines = [f"# Figures of {table['study']}", ""]
     for name, plot in (("errors", plot_errors), ("convergence", plot_convergence)):
         try:
@@ -185,6 +189,18 @@ def render(table, out):
             for stale in (out / f"{table['study']}_{name}.png", out / f"{table['study']}_{name}.pdf"):
                 stale.unlink(missing_ok=True)
             lines.append(f"- no {name} figure: {why}.")
+    for stale in out.glob(f"{table['study']}_trace_g*_r*.*"):
+        stale.unlink()
+    traces = plot_traces.plot_traces(table, traces_dir or out / "traces", out)
+    for path, caption in traces:
+        if isinstance(caption, plot_traces.NotDrawn):
+            lines.append(f"- no trace figure of `{path}`: {caption}.")
+        else:
+            print(f"  wrote {path}")
+            lines.append(f"- `{path.name}` (and `.pdf`): {caption}")
+    if not traces:
+        lines.append("- no trace figure: the study keeps no time series (its scenario's \"traces\" names no cell; "
+                     "docs/scenario.md).")
     (out / "figures.md").write_text("\n".join(lines) + "\n")
     return lines
 

@@ -13,7 +13,9 @@ For each figure, after the renderer has laid it out:
   - in a panel that compares (two or more labelled series), the series are not all one constant;
   - no axis or panel is named by a JSON path (measurement.noise.std) instead of a name and unit.
 And: a study whose estimators all converged at t = 0 gets no convergence figure, with the reason in
-its figures.md; a sweep over two parameters gets faceted figures. The checker itself is run on a
+its figures.md; a sweep over two parameters gets faceted figures; a study's traces (the published ones,
+or a synthetic one for the two-parameter sweep if results/ holds none) get their time-trace figure, and a trace whose estimates all
+equal the truth gets none, with the reason in figures.md. The checker itself is run on a
 figure made to fail, so a checker that sees nothing cannot pass.
 """
 import copy
@@ -98,12 +100,14 @@ def layout_problems(fig):
 
 def checking_save(fig, stem):
     """Checks the figure, then writes its PNG (the PDF has the same layout; it is left out for time)."""
+    started = time.monotonic()
     problems = layout_problems(fig)
     checked.append(stem.name)
     failures.extend(f"{stem.name}: {p}" for p in problems)
     png = stem.with_suffix(".png")
     fig.savefig(png)
     figure_style.plt.close(fig)
+    print(f"  checked {stem.name} in {time.monotonic() - started:.2f} s")
     return png
 
 
@@ -180,6 +184,29 @@ def synthetic_estimates(work):
     return path
 
 
+def synthetic_trace(table, directory, exact=False):
+    """A trace of TABLE's study (bench/io/trace_csv.h's columns) in DIRECTORY: a sine velocity, and
+    estimator i's error decaying from 1 at rate 10 (i + 1) to a floor of 1e-4 (i + 1); with EXACT, every
+    estimate equals the truth."""
+    labels = [e.get("label", e["name"]) for e in table["scenario"]["estimators"]]
+    header = ["t", "q", "qdot"] + [f"{label}:{x}" for label in labels for x in ("q_hat", "qdot_hat")]
+    rows = [",".join(header)]
+    for k in range(400):
+        t = k * 1.5 / 399
+        q, v = math.sin(2 * t), 2 * math.cos(2 * t)
+        row = [t, q, v]
+        for i in range(len(labels)):
+            e = 0.0 if exact else math.exp(-10 * (i + 1) * t) + 1e-4 * (i + 1) * (1.5 + math.sin(40 * t + i))
+            row += [q + 0.1 * e, v - e]
+        rows.append(",".join(repr(x) for x in row))
+    directory.mkdir(parents=True)
+    (directory / "g3_r0.csv").write_text("\n".join(rows) + "\n")
+    (directory / "g3_r0.json").write_text(json.dumps({
+        "grid_index": 3, "replicate": 0, "seed": 1, "stride": 30,
+        "parameters": table["rows"][3 * len(labels)]["parameters"]}))
+    return directory
+
+
 def main():
     started = time.monotonic()
     check_the_checker()
@@ -203,14 +230,27 @@ def main():
         noise = tables["noise_sensitivity"]
         tables["synthetic_two_parameters"] = two_parameter_table(noise)
         tables["synthetic_converged_at_once"] = converged_at_once_table(noise)
+        traces = {name: results / "studies" / name / "traces" for name in tables}
+        if not any(d.is_dir() for d in traces.values()):  # results/ from before studies kept traces
+            traces["synthetic_two_parameters"] = synthetic_trace(tables["synthetic_two_parameters"], work / "traces")
+        traces["synthetic_converged_at_once"] = synthetic_trace(noise, work / "exact_traces", exact=True)
         for name, table in tables.items():
             out = work / "studies" / name
             out.mkdir(parents=True)
-            plot_table.render(table, out)
+            plot_table.render(table, out, traces.get(name))
+            for trace in sorted(traces[name].glob("*.csv")) if traces.get(name, Path()).is_dir() else []:
+                figure = out / f"{table['study']}_trace_{trace.stem}.png"
+                expect(figure.exists() or name == "synthetic_converged_at_once",
+                       f"{name}: a trace {trace.name} and no figure")
             if table["scenario"].get("sweep"):
                 expect((out / f"{table['study']}_errors.png").exists(), f"{name}: a sweep and no error figure")
         plot_pareto.plot(tables["paper_example"], json.loads((results / "bench" / "step_cost.json").read_text()),
                          work / "studies" / "paper_example")
+        once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
+        expect("no trace figure of `g3_r0.csv`: g3_r0.csv: every estimate equals the truth" in once,
+               f"a trace whose estimates are the truth: figures.md does not say why it has no figure:\n{once}")
+        expect(not list((work / "studies" / "synthetic_converged_at_once").glob("*_trace_*.png")),
+               "a trace whose estimates are the truth got a figure")
         two = "synthetic_two_parameters"
         expect((work / "studies" / two / f"{two}_convergence.png").exists(), f"{two}: no faceted convergence figure")
         once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
