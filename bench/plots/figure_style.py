@@ -90,6 +90,10 @@ def estimator_styles(table):
     return styles
 
 
+class NotDrawn(Exception):
+    """A figure that would carry no information: not drawn, and the message says why, for figures.md."""
+
+
 def kind_style(kind):
     colour, marker = ESTIMATOR_STYLE.get(kind, UNKNOWN_STYLE)
     return {"color": colour, "marker": marker}

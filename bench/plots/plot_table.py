@@ -10,6 +10,8 @@ Usage: plot_table.py TABLE.json [OUT_DIR]
                                  as above, or one line per estimator without a sweep
   <study>_trace_g<G>_r<R>.{png,pdf}  of every trace the study kept (traces/ beside the table):
                                  estimates and errors against time (plot_traces.py)
+  <study>_seeds.{png,pdf}        box plots over seeds of the errors after convergence per estimator
+                                 (plot_seeds.py)
   figures.md                     one caption per figure, and why a figure is not drawn (a figure
                                  that would carry no information is left out)
 Axis names and units come from the scenario in the table (its sweep's "label" and "unit", its
@@ -21,6 +23,7 @@ import sys
 from pathlib import Path
 
 import figure_style as style
+import plot_seeds
 import plot_traces
 
 
@@ -34,9 +37,6 @@ def quantiles(row, block, field):
     return value(s, "median"), value(s, "q05"), value(s, "q95")
 
 
-class NotDrawn(Exception):
-    """A figure that would carry no information; the message says why, for figures.md."""
-
 
 def sweep_layout(table):
     """(x axis, facet axis or None) as (path, name, unit); NotDrawn if the sweep has no such layout."""
@@ -44,7 +44,7 @@ def sweep_layout(table):
     if not axes:
         return None, None
     if len(axes) > 2:
-        raise NotDrawn(f"the sweep has {len(axes)} parameters; a figure shows one, or two as panels")
+        raise style.NotDrawn(f"the sweep has {len(axes)} parameters; a figure shows one, or two as panels")
     counts = [len({r["parameters"][axis[0]] for r in table["rows"]}) for axis in axes]
     if len(axes) == 2 and counts[1] > counts[0]:
         axes.reverse()  # the axis with more values runs along x, the other one names the panels
@@ -103,9 +103,9 @@ def error_panels(table):
 
 def plot_errors(table, out):
     if not style.sweep_axes(table):
-        raise NotDrawn("no sweep: the errors are in the table, one line per estimator")
+        raise style.NotDrawn("no sweep: the errors are in the table, one line per estimator")
     if not any(math.isfinite(quantiles(r, "velocity", "rms_after_convergence")[0]) for r in table["rows"]):
-        raise NotDrawn("no estimator converged at any grid point, so no error after convergence exists")
+        raise style.NotDrawn("no estimator converged at any grid point, so no error after convergence exists")
     path = draw_sweep(table, error_panels(table), f"{table['study']}: error after convergence",
                       out / f"{table['study']}_errors")
     return path, ("Median RMS velocity and position error after convergence over "
@@ -128,10 +128,10 @@ def plot_convergence(table, out):
     unit = style.position_unit(table)
     band = f"{band:g} {unit}/s" if unit else f"{band:g}"
     if times and max(times) == 0 and all(r["converged_fraction"] == 1 for r in rows):
-        raise NotDrawn("every estimator converged at t = 0 in every run (its velocity error started inside "
+        raise style.NotDrawn("every estimator converged at t = 0 in every run (its velocity error started inside "
                        f"the band of {band}): convergence times do not separate the estimators here")
     if not times:
-        raise NotDrawn("no estimator converged in any run")
+        raise style.NotDrawn("no estimator converged in any run")
     stem = out / f"{table['study']}_convergence"
     caption = (f"Median velocity convergence time (the last entry into the band of {band} for good) over "
                f"{table['seeds']['count']} seed(s), 5-95 % band, and the percentage of runs that converged.")
@@ -180,12 +180,12 @@ def render(table, out, traces_dir=None):
     """Draws every figure of TABLE (and of the traces in TRACES_DIR, by default OUT/traces) into OUT and
     writes OUT/figures.md; returns its lines."""
     lines = [f"# Figures of {table['study']}", ""]
-    for name, plot in (("errors", plot_errors), ("convergence", plot_convergence)):
+    for name, plot in (("errors", plot_errors), ("convergence", plot_convergence), ("seeds", plot_seeds.plot_seeds)):
         try:
             path, caption = plot(table, out)
             print(f"  wrote {path}")
             lines.append(f"- `{path.name}` (and `.pdf`): {caption}")
-        except NotDrawn as why:
+        except style.NotDrawn as why:
             for stale in (out / f"{table['study']}_{name}.png", out / f"{table['study']}_{name}.pdf"):
                 stale.unlink(missing_ok=True)
             lines.append(f"- no {name} figure: {why}.")
@@ -193,7 +193,7 @@ def render(table, out, traces_dir=None):
         stale.unlink()
     traces = plot_traces.plot_traces(table, traces_dir or out / "traces", out)
     for path, caption in traces:
-        if isinstance(caption, plot_traces.NotDrawn):
+        if isinstance(caption, style.NotDrawn):
             lines.append(f"- no trace figure of `{path}`: {caption}.")
         else:
             print(f"  wrote {path}")

@@ -20,16 +20,13 @@ import figure_style as style
 TRACE_NAME = re.compile(r"g(\d+)_r(\d+)\.csv")
 
 
-class NotDrawn(Exception):
-    """A trace whose figure would carry no information; the message says why, for figures.md."""
-
 
 def read_columns(path):
     """{column name: [float]} of a trace CSV (bench/io/trace_csv.h); nan and inf are read as such."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if len(rows) < 3:
-        raise NotDrawn(f"{path.name} holds {max(len(rows) - 1, 0)} sample(s), too few for a time series")
+        raise style.NotDrawn(f"{path.name} holds {max(len(rows) - 1, 0)} sample(s), too few for a time series")
     header = rows[0]
     for i, row in enumerate(rows[1:], start=2):
         if len(row) != len(header):
@@ -101,7 +98,7 @@ def plot_trace(table, path, out):
     styles = style.estimator_styles(table)
     by_label, truth = series(columns, list(styles))
     if not any(style.finite(e2 + e1) for _, e2, e1 in by_label.values()):
-        raise NotDrawn(f"{path.name}: every estimate equals the truth or diverged at every sample")
+        raise style.NotDrawn(f"{path.name}: every estimate equals the truth or diverged at every sample")
     t = columns["t"]
     unit = style.position_unit(table)
     fig, axes, legend_ax = style.figure_with_legend(style.PAGE, 6.2, 3, 1)
@@ -145,7 +142,7 @@ def plot_traces(table, traces_dir, out):
             continue
         try:
             drawn.append(plot_trace(table, path, out))
-        except NotDrawn as why:
+        except style.NotDrawn as why:
             drawn.append((path.name, why))
     return drawn
 

@@ -37,26 +37,40 @@ std::vector<const CellResult*> index_cells(const Scenario& s, const std::vector<
   return index;
 }
 
+/// Whether a summary also lists its per-seed values ("values": one per replicate, in replicate order, null where
+/// the metric has none), for the figures over seeds (box plots): the main metrics only.
+enum class PerSeed { kOmitted, kListed };
+
 template <class Get>
 nlohmann::json summary_over(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e,
-                            Get get) {
+                            Get get, PerSeed per_seed = PerSeed::kOmitted) {
   std::vector<double> values;
   for (int r = 0; r < s.seed_count; ++r) values.push_back(get(cell_at(index, s, g, r).estimators.at(e)));
-  return to_json(summarize_values(values));
+  nlohmann::json summary = to_json(summarize_values(values));
+  if (per_seed == PerSeed::kListed) {
+    nlohmann::json& listed = summary["values"] = nlohmann::json::array();
+    for (double v : values) listed.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  }
+  return summary;
 }
 
 nlohmann::json metric_summaries(const Scenario& s, const std::vector<const CellResult*>& index, int g, std::size_t e,
                                 ErrorMetrics EstimatorOutcome::*which,
                                 std::optional<WindowErrors> EstimatorOutcome::*in_window) {
-  const auto field = [&](auto get) {
-    return summary_over(s, index, g, e, [&](const EstimatorOutcome& o) { return get(o.*which); });
+  const auto field = [&](auto get, PerSeed per_seed = PerSeed::kOmitted) {
+    return summary_over(
+        s, index, g, e, [&](const EstimatorOutcome& o) { return get(o.*which); }, per_seed);
   };
-  nlohmann::json j = {{"convergence_time", field([](const ErrorMetrics& m) {
-                         return m.convergence_time ? *m.convergence_time : std::numeric_limits<double>::quiet_NaN();
-                       })},
-                      {"peak", field([](const ErrorMetrics& m) { return m.peak; })},
-                      {"rms_after_convergence", field([](const ErrorMetrics& m) { return m.rms_after_convergence; })},
-                      {"max_after_convergence", field([](const ErrorMetrics& m) { return m.max_after_convergence; })}};
+  nlohmann::json j = {
+      {"convergence_time", field(
+                               [](const ErrorMetrics& m) {
+                                 return m.convergence_time ? *m.convergence_time
+                                                           : std::numeric_limits<double>::quiet_NaN();
+                               },
+                               PerSeed::kListed)},
+      {"peak", field([](const ErrorMetrics& m) { return m.peak; })},
+      {"rms_after_convergence", field([](const ErrorMetrics& m) { return m.rms_after_convergence; }, PerSeed::kListed)},
+      {"max_after_convergence", field([](const ErrorMetrics& m) { return m.max_after_convergence; })}};
   // Only in the rows of a study with a metrics.window, so the other tables stay as they were.
   if (cell_at(index, s, g, 0).estimators.at(e).*in_window) {
     const auto window_field = [&](double WindowErrors::*get) {
@@ -171,7 +185,23 @@ void check_summary(const nlohmann::json& j, const std::string& path) {
     const nlohmann::json& v = r.required(field);
     if (!v.is_null()) read_number(v, r.child_path(field));
   }
-  r.integer("count", 0, 0, 1L << 40);
+  const long count = r.integer("count", 0, 0, 1L << 40);
+  // The per-seed values of the main metrics (tables written before they were listed have none).
+  if (const nlohmann::json* values = r.optional("values")) {
+    const std::string values_path = r.child_path("values");
+    if (!values->is_array()) throw JsonInputError(values_path, "expected the per-seed values as an array");
+    long finite = 0;
+    for (std::size_t i = 0; i < values->size(); ++i) {
+      if ((*values)[i].is_null()) continue;
+      read_number((*values)[i], values_path + "[" + std::to_string(i) + "]");
+      ++finite;
+    }
+    if (finite != count) {
+      throw JsonInputError(values_path, std::to_string(finite) +
+                                            " value(s) that are not null, but the summary counts " +
+                                            std::to_string(count) + "; the table was edited: regenerate it");
+    }
+  }
   r.finish();
 }
 

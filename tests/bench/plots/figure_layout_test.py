@@ -15,7 +15,8 @@ For each figure, after the renderer has laid it out:
 And: a study whose estimators all converged at t = 0 gets no convergence figure, with the reason in
 its figures.md; a sweep over two parameters gets faceted figures; a study's traces (the published ones,
 or a synthetic one for the two-parameter sweep if results/ holds none) get their time-trace figure, and a trace whose estimates all
-equal the truth gets none, with the reason in figures.md. The checker itself is run on a
+equal the truth gets none, with the reason in figures.md; a study whose seeds differ gets a box plot
+over seeds, one with one seed or with seeds that all agree none, with the reason. The checker itself is run on a
 figure made to fail, so a checker that sees nothing cannot pass.
 """
 import copy
@@ -154,6 +155,19 @@ def two_parameter_table(base):
     return table
 
 
+def with_per_seed_values(table, spread):
+    """TABLE with the per-seed values a table of today lists: each seed's value the median times
+    1 + SPREAD (k - 2) for seeds k = 0..4 (SPREAD = 0: every seed the same)."""
+    table = copy.deepcopy(table)
+    table["seeds"]["count"] = 5
+    for r in table["rows"]:
+        for block in ("velocity", "position"):
+            for metric in ("rms_after_convergence", "convergence_time"):
+                s = r[block][metric]
+                s["values"] = [None if s["median"] is None else s["median"] * (1 + spread * (k - 2)) for k in range(5)]
+    return table
+
+
 def converged_at_once_table(base):
     table = copy.deepcopy(base)
     table["study"] = "synthetic_converged_at_once"
@@ -228,8 +242,11 @@ def main():
         tables = {p.parent.name: json.loads(p.read_text()) for p in sorted((results / "studies").glob("*/table.json"))}
         expect(tables, f"no published study tables under {results / 'studies'}")
         noise = tables["noise_sensitivity"]
+        published_values = any("values" in t["rows"][0]["velocity"]["rms_after_convergence"] for t in tables.values())
         tables["synthetic_two_parameters"] = two_parameter_table(noise)
-        tables["synthetic_converged_at_once"] = converged_at_once_table(noise)
+        if not published_values:  # results/ from before tables listed per-seed values
+            tables["synthetic_two_parameters"] = with_per_seed_values(tables["synthetic_two_parameters"], 0.2)
+        tables["synthetic_converged_at_once"] = with_per_seed_values(converged_at_once_table(noise), 0.0)
         traces = {name: results / "studies" / name / "traces" for name in tables}
         if not any(d.is_dir() for d in traces.values()):  # results/ from before studies kept traces
             traces["synthetic_two_parameters"] = synthetic_trace(tables["synthetic_two_parameters"], work / "traces")
@@ -247,6 +264,15 @@ def main():
         plot_pareto.plot(tables["paper_example"], json.loads((results / "bench" / "step_cost.json").read_text()),
                          work / "studies" / "paper_example")
         once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
+        expect("no seeds figure: every seed gives the same error" in once,
+               f"seeds that do not differ: figures.md does not say why there is no seeds figure:\n{once}")
+        for name, table in tables.items():
+            figure = work / "studies" / name / f"{table['study']}_seeds.png"
+            varies = table["seeds"]["count"] > 1 and name != "synthetic_converged_at_once" and \
+                "values" in table["rows"][0]["velocity"]["rms_after_convergence"]
+            expect(figure.exists() == varies, f"{name}: a seeds figure {'missing' if varies else 'drawn'}")
+        paper = (work / "studies" / "paper_example" / "figures.md").read_text()
+        expect("no seeds figure: one seed per grid point" in paper, f"one seed: figures.md does not say why:\n{paper}")
         expect("no trace figure of `g3_r0.csv`: g3_r0.csv: every estimate equals the truth" in once,
                f"a trace whose estimates are the truth: figures.md does not say why it has no figure:\n{once}")
         expect(not list((work / "studies" / "synthetic_converged_at_once").glob("*_trace_*.png")),

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
 #include "tests/support/run_command.h"
@@ -85,6 +87,55 @@ TEST(StudyRunner, NoisyRowsAreByteIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(rows_of(a.table_path), rows_of(b.table_path));
   fs::remove_all(one);
   fs::remove_all(two);
+}
+
+TEST(ResultTable, RowsListTheCellsPerSeedValuesOfTheMainMetrics) {
+  // The noisy study's replicates differ, so a value put under the wrong seed or row shows; bands at the
+  // noise's scale, so the runs converge and have an error after convergence.
+  nlohmann::json scenario = noisy_study("per_seed");
+  scenario["metrics"] = {{"position_band", 1e-3}, {"velocity_band", 0.5}};
+  const Scenario s = parse_scenario(scenario, "inline");
+  const fs::path dir = fresh_dir("per_seed");
+  const StudyOutcome outcome = run(s, dir, 2);
+  const nlohmann::json table = load_table(outcome.table_path);
+  const std::vector<CellResult> cells = join_cells(read_cells(outcome.study_dir, s));
+  const auto value_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  ASSERT_EQ(table["rows"].size(), s.grid.size() * s.estimator_labels.size());
+  bool seeds_differ = false;
+  for (const nlohmann::json& row : table["rows"]) {
+    const int g = row["grid_index"];
+    const std::size_t e =
+        std::find(s.estimator_labels.begin(), s.estimator_labels.end(), row["estimator"]) - s.estimator_labels.begin();
+    for (const char* block : {"velocity", "position"}) {
+      const nlohmann::json& rms = row[block]["rms_after_convergence"]["values"];
+      const nlohmann::json& time = row[block]["convergence_time"]["values"];
+      ASSERT_EQ(rms.size(), static_cast<std::size_t>(s.seed_count));
+      ASSERT_EQ(time.size(), static_cast<std::size_t>(s.seed_count));
+      for (int r = 0; r < s.seed_count; ++r) {
+        const EstimatorOutcome& o = cells[static_cast<std::size_t>(g * s.seed_count + r)].estimators[e];
+        const ErrorMetrics& m = std::string(block) == "velocity" ? o.velocity : o.position;
+        EXPECT_EQ(rms[r], value_or_null(m.rms_after_convergence)) << block << " g" << g << " r" << r;
+        EXPECT_EQ(time[r], m.convergence_time ? nlohmann::json(*m.convergence_time) : nlohmann::json(nullptr));
+      }
+      seeds_differ = seeds_differ || (rms.front().is_number() && rms.front() != rms.back());
+    }
+    EXPECT_FALSE(row["velocity"]["peak"].contains("values"));  // the main metrics only
+  }
+  EXPECT_TRUE(seeds_differ);
+  // A table from before the values were listed still reads; values that disagree with their summary do not.
+  nlohmann::json old = table;
+  for (nlohmann::json& row : old["rows"]) row["velocity"]["rms_after_convergence"].erase("values");
+  EXPECT_NO_THROW(parse_table(old.dump(), "old.json"));
+  nlohmann::json edited = table;
+  edited["rows"][1]["velocity"]["rms_after_convergence"]["values"].push_back(1.0);
+  try {
+    parse_table(edited.dump(), "edited.json");
+    ADD_FAILURE() << "a per-seed value more than the summary counts was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[1].velocity.rms_after_convergence.values"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 /// A cell's metrics, without the measured cost per step (a timing, different on every run).
