@@ -1,6 +1,6 @@
 // The traces a study keeps of chosen cells (Scenario::traces): the samples of the paper's own single run,
-// the cell's metrics recomputed from them, every stride-th row, and the same bytes when a traced cell
-// is run again.
+// the cell's metrics recomputed from them (also when each estimator closes its own loop), every stride-th
+// row, and the same bytes when a traced cell is run again.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -166,6 +166,40 @@ TEST(StudyTraces, StrideKeepsEveryKthRowAndARerunWritesTheSameBytes) {
             reproducible(cell_before));
   fs::remove_all(every);
   fs::remove_all(strided);
+}
+
+TEST(StudyTraces, AControllerFedTheEstimateGivesEachEstimatorItsOwnTruth) {
+  const PaperExampleConfig config = short_paper_run();
+  const fs::path file = fs::path(STOBENCH_SOURCE_DIR) / "bench/scenarios/paper_example.json";
+  nlohmann::json scenario = read_json_file(file.string());
+  scenario["sampling"] = {{"delta", config.delta}, {"duration", config.duration}};
+  scenario["controller"]["feedback"] = "estimate";
+  scenario["estimators"] = {scenario["estimators"][0], scenario["estimators"][1]};
+  scenario["traces"] = {{"cells", {"g0_r0"}}};
+  const Scenario study = parse_scenario(scenario, file.string());
+  const fs::path dir = fresh_dir("feedback");
+  run_in(study, dir);
+  std::map<std::string, std::vector<double>> trace =
+      read_trace(file_text(trace_file((dir / study.name).string(), 0, 0)));
+  EXPECT_FALSE(trace.contains("q"));  // no truth shared by the estimators: each closes its own loop
+  const CaseSpec c = parse_case(study.grid.front().scenario, "inline: $");
+  const std::vector<CellOnDisk> cells = read_cells((dir / study.name).string(), study);
+  ASSERT_EQ(cells.size(), 1u);
+  for (const EstimatorOutcome& cell : cells[0].cell.estimators) {
+    SCOPED_TRACE(cell.label);
+    const std::vector<double>& q = trace.at(cell.label + ":q");
+    const std::vector<double>& qdot = trace.at(cell.label + ":qdot");
+    std::vector<double> e1(q.size()), e2(q.size());
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      e1[k] = std::abs(q[k] - trace.at(cell.label + ":q_hat")[k]);
+      e2[k] = std::abs(qdot[k] - trace.at(cell.label + ":qdot_hat")[k]);
+    }
+    EstimatorOutcome recomputed;
+    set_error_metrics(c, trace["t"], e1, e2, recomputed);
+    EXPECT_EQ(to_json(recomputed.velocity), to_json(cell.velocity));
+  }
+  EXPECT_NE(trace.at("super_twisting:q"), trace.at("luenberger:q"));  // two closed loops, two truths
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -389,10 +389,12 @@ TEST(StudyRunner, EveryExampleScenarioRunsInAShortVersion) {
     nlohmann::json j = nlohmann::json::parse(in);
     j["sampling"]["duration"] = std::max(0.02, 20 * j["sampling"]["delta"].get<double>());
     j["seeds"] = {{"base", 1}, {"count", 1}};
-    j.erase("sweep");  // one grid point: the scenario's own values
+    j.erase("sweep");                                     // one grid point: the scenario's own values
+    j["traces"] = {{"cells", {"g0_r0"}}, {"stride", 7}};  // in place of the full grid's cells, which may be gone
     const fs::path out = fresh_dir("example");
     const StudyOutcome o = run(parse_scenario(j, entry.path().string()), out, 2);
     EXPECT_FALSE(o.table_path.empty()) << entry.path();
+    EXPECT_TRUE(fs::exists(trace_file(o.study_dir, 0, 0))) << entry.path();
     fs::remove_all(out);
   }
 }
