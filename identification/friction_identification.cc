@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <array>
@@ -284,27 +285,77 @@ double loss_scale(const IdentificationOptions& o, double robust_sigma, double fl
   return std::max(c * robust_sigma, floor);
 }
 
+/// The loss's score ψ(r) = ρ'(r) and its slope ψ'(r) at a residual r (for ρ(r) = r²/2 without a
+/// robust loss: r and 1), of the loss at scale c.
+struct Score {
+  double psi, slope;
+};
+
+Score loss_score(RobustLoss loss, double c, double r) {
+  if (loss == RobustLoss::kHuber) return {std::clamp(r, -c, c), std::abs(r) < c ? 1.0 : 0.0};
+  if (loss == RobustLoss::kCauchy) {
+    const double s = 1.0 + (r / c) * (r / c);
+    return {r / s, (2.0 - s) / (s * s)};
+  }
+  return {r, 1.0};
+}
+
 /// Huber's sandwich factor E[ψ(r)²] / E[ψ'(r)]² (the residual variance for plain least squares),
 /// so that covariance = factor × (JᵀJ)⁻¹ without the loss (Huber 1981, §7.6).
 double variance_factor(const std::vector<double>& r, RobustLoss loss, double c, int dof_removed) {
   double psi2 = 0.0, dpsi = 0.0;
   for (double x : r) {
-    if (loss == RobustLoss::kHuber) {
-      psi2 += std::min(x * x, c * c);
-      dpsi += std::abs(x) < c ? 1.0 : 0.0;
-    } else if (loss == RobustLoss::kCauchy) {
-      const double s = 1.0 + (x / c) * (x / c);
-      psi2 += x * x / (s * s);
-      dpsi += (2.0 - s) / (s * s);
-    } else {
-      psi2 += x * x;
-      dpsi += 1.0;
-    }
+    const Score s = loss_score(loss, c, x);
+    psi2 += s.psi * s.psi;
+    dpsi += s.slope;
   }
   const double m = static_cast<double>(r.size());
   const double dof = std::max(1.0, m - dof_removed);
   if (dpsi <= 0.0) return std::numeric_limits<double>::infinity();
   return (psi2 / dof) / ((dpsi / m) * (dpsi / m));
+}
+
+/// One row of a problem's Jacobian for the sandwich: its score, its slope and its cluster.
+struct SandwichRow {
+  double psi, slope;
+  int cluster;
+};
+
+/// The clustered sandwich covariance of the last p columns of a problem's Jacobian J (every
+/// unknown of the problem its column; the others are nuisance, such as the segments' initial
+/// states): the M-estimate moves by δ = −A⁻¹ Σ_i ψ_i J_iᵀ for the scores ψ_i of its rows, with
+/// A = Σ_i ψ'_i J_iᵀ J_i, so
+///   cov = C/(C−1) Σ_c g_c g_cᵀ,   g_c = Σ_{i in cluster c} ψ_i [A⁻¹ J_iᵀ]_last p
+/// (Huber 1967; White 1982; the clusters of Liang and Zeger 1986, with the C/(C−1) of C clusters).
+/// Rows of one cluster may be correlated in any way; clusters must be independent. A is sparse
+/// (each segment's state meets only its neighbours' and θ), so it is solved by a sparse LDLᵀ,
+/// its columns first scaled to unit diagonal; throws when A is singular.
+Eigen::MatrixXd clustered_sandwich(const ceres::CRSMatrix& jacobian, const std::vector<SandwichRow>& rows, int clusters,
+                                   int p) {
+  require(static_cast<int>(rows.size()) == jacobian.num_rows && clusters >= 2 && p <= jacobian.num_cols,
+          "identification: the sandwich covariance needs one score per Jacobian row and two clusters or more");
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> j(
+      jacobian.num_rows, jacobian.num_cols, static_cast<Eigen::Index>(jacobian.values.size()), jacobian.rows.data(),
+      jacobian.cols.data(), jacobian.values.data());
+  Eigen::VectorXd slope(jacobian.num_rows);
+  for (int i = 0; i < jacobian.num_rows; ++i) slope[i] = std::max(0.0, rows[i].slope);
+  const Eigen::SparseMatrix<double> a = j.transpose() * slope.asDiagonal() * j;
+  Eigen::VectorXd scale = a.diagonal().cwiseSqrt();
+  for (Eigen::Index i = 0; i < scale.size(); ++i) scale[i] = scale[i] > 0.0 ? 1.0 / scale[i] : 1.0;
+  const Eigen::SparseMatrix<double> scaled = scale.asDiagonal() * a * scale.asDiagonal();
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(scaled);
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(jacobian.num_cols, p);
+  for (int c = 0; c < p; ++c) e(jacobian.num_cols - p + c, c) = scale[jacobian.num_cols - p + c];
+  require(ldlt.info() == Eigen::Success, "identification: the sandwich covariance's information matrix is singular");
+  const Eigen::MatrixXd z = scale.asDiagonal() * ldlt.solve(e);  // A⁻¹'s last p columns
+  require(z.allFinite(), "identification: the sandwich covariance's information matrix is singular");
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(p, clusters);
+  for (int i = 0; i < jacobian.num_rows; ++i) {
+    for (int k = jacobian.rows[i]; k < jacobian.rows[i + 1]; ++k) {
+      g.col(rows[i].cluster) += (rows[i].psi * jacobian.values[k]) * z.row(jacobian.cols[k]).transpose();
+    }
+  }
+  return (static_cast<double>(clusters) / (clusters - 1)) * g * g.transpose();
 }
 
 FitStage solve(const std::string& name, ceres::Problem& problem, const IdentificationOptions& o) {
@@ -651,23 +702,30 @@ class JointFit {
       }
     }
     c *= factor;
+    const Eigen::MatrixXd robust = robust_covariance(problem);  // the free parameters, in θ's order
 
     std::vector<int> fitted;
     for (int i = 0; i < L::kSize; ++i) {
       const bool is_fitted = is_free(i);
       const std::string name = parameter_name(i);
-      result_.parameters.push_back({name, theta_[i], is_fitted ? std::sqrt(std::max(0.0, c(i, i))) : 0.0, is_fitted});
-      se_[i] = result_.parameters.back().standard_error;
+      ParameterEstimate p{name, theta_[i], 0.0, is_fitted, std::nullopt};
       if (is_fitted) {
+        const auto f = static_cast<Eigen::Index>(fitted.size());
+        p.standard_error = std::sqrt(std::max(0.0, c(i, i)));
+        p.robust_standard_error = std::sqrt(std::max(0.0, robust(f, f)));
         fitted.push_back(i);
         result_.correlation_names.push_back(name);
       }
+      se_[i] = p.standard_error;
+      result_.parameters.push_back(p);
     }
     if constexpr (Law::kParameterCount > 1 && std::string_view(Law::kParameterNames[1]) == "static_minus_coulomb") {
       // Fs = Fc + (Fs − Fc): var = c00 + c11 + 2 c01. (The Coulomb–viscous law has a static
       // level too, for the simulator's stiction, but does not fit it: its θ1 is the viscous σ2.)
+      // The friction parameters are always fitted, so they are the first free ones.
       result_.parameters.push_back({"static_friction", theta_[0] + theta_[1],
-                                    std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false});
+                                    std::sqrt(std::max(0.0, c(0, 0) + c(1, 1) + 2.0 * c(0, 1))), false,
+                                    std::sqrt(std::max(0.0, robust(0, 0) + robust(1, 1) + 2.0 * robust(0, 1)))});
     }
     const int nf = static_cast<int>(fitted.size());
     result_.correlation.resize(nf, nf);
@@ -677,6 +735,47 @@ class JointFit {
         result_.correlation(a, b) = d > 0.0 ? c(fitted[a], fitted[b]) / d : (a == b ? 1.0 : 0.0);
       }
     }
+  }
+
+  /// The clustered sandwich covariance (clustered_sandwich) of the free parameters, in θ's order,
+  /// of the unweighted problem at the solution. The clusters: the sliding segments, whose
+  /// residuals share one simulation (and a law that misses the joint's friction leaves them
+  /// correlated along it), or, for the equation error alone, blocks of segment_length samples.
+  /// The continuity residuals are constraints, weighed as least squares in their segment's cluster.
+  Eigen::MatrixXd robust_covariance(ceres::Problem& problem) {
+    ceres::Problem::EvaluateOptions eo;
+    if (o_.simulation_error) {
+      for (std::array<double, 2>& x : states_) eo.parameter_blocks.push_back(x.data());
+    }
+    eo.parameter_blocks.push_back(theta_.data());
+    eo.apply_loss_function = false;
+    std::vector<double> r;
+    ceres::CRSMatrix jacobian;
+    problem.Evaluate(eo, nullptr, &r, nullptr, &jacobian);
+    std::vector<SandwichRow> rows;
+    rows.reserve(r.size());
+    std::size_t i = 0;
+    if (o_.simulation_error) {
+      for (std::size_t s = 0; s < segments_.size(); ++s) {
+        for (long k = 0; k < segments_[s].length; ++k, ++i) {
+          const Score score = loss_score(o_.loss, sim_scale_, r[i]);
+          rows.push_back({score.psi, score.slope, static_cast<int>(s)});
+        }
+        for (int k = 0; segments_[s].linked && k < 2; ++k, ++i) rows.push_back({r[i], 1.0, static_cast<int>(s)});
+      }
+      result_.robust_clusters = static_cast<long>(segments_.size());
+    } else {
+      for (; i < r.size(); ++i) {
+        const Score score = loss_score(o_.loss, ee_scale_, r[i]);
+        rows.push_back({score.psi, score.slope, static_cast<int>(i / o_.segment_length)});
+      }
+      result_.robust_clusters = static_cast<long>((r.size() + o_.segment_length - 1) / o_.segment_length);
+    }
+    require(result_.robust_clusters >= 2,
+            "identification: joint " + std::to_string(joint_) + ": the robust covariance needs at least 2 " +
+                (o_.simulation_error ? "sliding segments" : "blocks of segment_length samples") + ", the log has " +
+                std::to_string(result_.robust_clusters) + "; lower segment_length");
+    return clustered_sandwich(jacobian, rows, static_cast<int>(result_.robust_clusters), free_parameters());
   }
 
   static std::string parameter_name(int i) {
@@ -981,6 +1080,7 @@ nlohmann::json to_json(const Identification& id) {
     nlohmann::json params = nlohmann::json::object();
     for (const ParameterEstimate& p : j.parameters) {
       params[p.name] = {{"value", p.value}, {"standard_error", p.standard_error}, {"fitted", p.fitted}};
+      if (p.robust_standard_error) params[p.name]["robust_standard_error"] = *p.robust_standard_error;
     }
     nlohmann::json corr = nlohmann::json::array();
     for (int a = 0; a < j.correlation.rows(); ++a) {
@@ -1013,6 +1113,7 @@ nlohmann::json to_json(const Identification& id) {
          {"residuals",
           {{"equation_error_N_m", to_json(j.equation_residuals)}, {"position_rad", to_json(j.position_residuals)}}},
          {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
+         {"robust_covariance", {{"kind", "sandwich, clustered"}, {"clusters", j.robust_clusters}}},
          {"f_plus",
           {{"value", j.f_plus.total},
            {"k_sigma", id.options.k_sigma},

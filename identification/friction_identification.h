@@ -22,10 +22,14 @@
 // Bounds keep every friction parameter >= 0 and Fs >= Fc. A robust loss (Huber or Cauchy) guards
 // against outliers; the covariance (ceres::Covariance at the solution, with Huber's sandwich
 // factor E[ψ²]/E[ψ']² for a robust loss, Huber 1981 §7.6) gives standard errors and
-// correlations.
+// correlations. Those assume the law is the joint's, so its residuals are white noise; a second,
+// robust covariance does not: the sandwich A⁻¹ B A⁻¹ (Huber 1967, White 1982) with the scores
+// summed over each shooting segment before B is formed (clustered, Liang and Zeger 1986), since a
+// law that misses the joint's friction leaves residuals correlated along a segment.
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +79,9 @@ struct ParameterEstimate {
   double value = 0.0;
   double standard_error = 0.0;
   bool fitted = true;  ///< false: held at its given value (standard error 0)
+  /// The sandwich's standard error, which holds when the law is not the joint's (friction
+  /// identification only; see JointIdentification::robust_clusters).
+  std::optional<double> robust_standard_error;
 };
 
 /// The estimate named `name` of a fit's list (throws std::invalid_argument naming the fit, `what`).
@@ -141,6 +148,9 @@ struct JointIdentification {
   std::size_t estimate_stage = 0;  ///< the stage whose solution is the reported estimate
   long sliding_segments = 0;
   long segments = 0;
+  /// The clusters of the sandwich covariance: the sliding segments (simulation error), or blocks
+  /// of segment_length samples (equation error alone).
+  long robust_clusters = 0;
   FPlusBound f_plus;
   std::vector<GainRecommendation> gains;   ///< condition (5), then Levant's rule
   nlohmann::json model;                    ///< the fitted FrictionJoint's describe()

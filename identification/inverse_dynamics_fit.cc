@@ -102,7 +102,8 @@ InverseDynamicsFit inverse_dynamics_fit(const MotionLog& log, int joint, const I
   fit.rows = rows;
   fit.relative_error = residual.norm() / r.y.norm();
   for (long i = 0; i < p; ++i) {
-    fit.parameters.push_back({r.names[static_cast<std::size_t>(i)], theta[i], std::sqrt(covariance(i, i)), true});
+    fit.parameters.push_back(
+        {r.names[static_cast<std::size_t>(i)], theta[i], std::sqrt(covariance(i, i)), true, std::nullopt});
   }
   return fit;
 }

@@ -63,10 +63,14 @@ void print_summary(const Identification& id, const MotionLog& log) {
   for (const JointIdentification& j : id.joints) {
     std::printf(" joint %d (%ld of %ld segments sliding, position residual rms %.3g rad, robust sigma %.3g rad)\n",
                 j.joint, j.sliding_segments, j.segments, j.position_residuals.rms, j.position_residuals.robust_sigma);
+    std::printf(
+        "   standard errors: classical, and robust (the sandwich over %ld clusters, which holds when the law is "
+        "not the joint's)\n",
+        j.robust_clusters);
     for (const ParameterEstimate& p : j.parameters) {
       if (p.fitted || p.name == "static_friction") {
-        std::printf("   %-22s %14.8g  +- %.3g%s\n", p.name.c_str(), p.value, p.standard_error,
-                    p.fitted ? "" : "  (derived)");
+        std::printf("   %-22s %14.8g  +- %.3g (robust +- %.3g)%s\n", p.name.c_str(), p.value, p.standard_error,
+                    p.robust_standard_error.value_or(0.0), p.fitted ? "" : "  (derived)");
       }
     }
     const FPlusBound& f = j.f_plus;

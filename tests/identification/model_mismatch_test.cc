@@ -12,6 +12,7 @@
 
 #include "identification/friction_identification.h"
 #include "identification/log_generator.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
 #include "stobench/plants/friction_joint.h"
 #include "stobench/plants/lugre_friction.h"
 #include "stobench/plants/stribeck_friction.h"
@@ -178,6 +179,76 @@ TEST(ModelMismatch, FPlusBoundsTheTruthAsTheLogResolvesItInEverySeed) {
     }
     RecordProperty(c.name, "f+ / resolved true bound " + std::to_string(lowest) + " to " + std::to_string(highest) +
                                ", f+ / full-resolution true bound >= " + std::to_string(lowest_full));
+  }
+}
+
+}  // namespace
+}  // namespace stobench
+
+namespace stobench {
+namespace {
+
+// The robust (sandwich) standard errors where the law is wrong, against the pseudo-true value:
+// what the chosen law converges to on the noise-free truth, the fit of the same log without its
+// sensor noise (the best the law can do on this motion; the physical truth has no value of a
+// law it is not). Over 20 noise seeds of the LuGre joint's log fitted as Coulomb–viscous, the
+// robust ±2σ must cover the pseudo-true value in at least 17: an honest 95.4 % interval covers
+// fewer with probability 1.2 % (binomial, n = 20). The classical ±2σ covers it in none for Fc and
+// σ2 (measured: 0, 0 and 13 of 20 for Fc, σ2 and J), so the case does tell them apart. What moves
+// the noisy fits from the pseudo-true value is mostly one shift common to all seeds (Fc +0.0017,
+// σ2 −0.0016, 6 classical σ; their spread over seeds is the classical σ): the Huber loss, whose
+// scale follows the residuals, weighs the law's misfit differently once there is noise. The
+// robust σ, 5 times the classical, covers that shift (|shift| / robust σ from 0.8 to 1.6).
+TEST(ModelMismatch, RobustStandardErrorsCoverThePseudoTrueValueWhereTheClassicalDoNot) {
+  const MismatchLog lugre = simulate(lugre_joint());
+  IdentificationOptions o;
+  o.model = FrictionModel::kCoulombViscous;
+  const JointIdentification pseudo_true = identify(lugre.log, o).joints[0];
+  const char* names[] = {"coulomb", "viscous", "inertia"};
+  constexpr int kSeeds = 20;
+  constexpr int kLeastCovered = 17;
+  int robust[3] = {}, classical[3] = {};
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    MotionLog log = lugre.log;
+    add_position_noise(log, {.position_std = 1e-4,
+                             .quantization = 1e-4,
+                             .outlier_fraction = 0.0,
+                             .outlier_size = 0.0,
+                             .seed = static_cast<uint64_t>(seed)});
+    const JointIdentification id = identify(log, o).joints[0];
+    for (int i = 0; i < 3; ++i) {
+      const ParameterEstimate& p = id.parameter(names[i]);
+      const double error = std::abs(p.value - pseudo_true.parameter(names[i]).value);
+      ASSERT_TRUE(p.robust_standard_error.has_value()) << names[i];
+      robust[i] += error <= 2.0 * *p.robust_standard_error ? 1 : 0;
+      classical[i] += error <= 2.0 * p.standard_error ? 1 : 0;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    RecordProperty(names[i], "within 2 sigma in " + std::to_string(robust[i]) + " (robust), " +
+                                 std::to_string(classical[i]) + " (classical) of " + std::to_string(kSeeds));
+    EXPECT_GE(robust[i], kLeastCovered) << names[i];
+  }
+  EXPECT_LT(classical[0], kLeastCovered) << "the classical errors cover the pseudo-true value: no mismatch to test";
+}
+
+// Where the law is the joint's, the residuals are white and the sandwich must agree with the
+// classical covariance, which is right there (NoisyLogs in friction_identification_test.cc): the
+// ratio of the standard errors within [0.5, 2] (measured: 0.70, 0.69 and 0.73 for Fc, σ2 and J).
+TEST(ModelMismatch, RobustStandardErrorsAgreeWithTheClassicalWhereTheLawIsRight) {
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog log = simulate(joint).log;
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1});
+  const JointIdentification id = identify(log, IdentificationOptions{}).joints[0];
+  for (const char* name : {"coulomb", "viscous", "inertia"}) {
+    const ParameterEstimate& p = id.parameter(name);
+    ASSERT_TRUE(p.robust_standard_error.has_value()) << name;
+    const double ratio = *p.robust_standard_error / p.standard_error;
+    RecordProperty(name, "robust / classical standard error " + std::to_string(ratio));
+    EXPECT_GT(ratio, 0.5) << name;
+    EXPECT_LT(ratio, 2.0) << name;
   }
 }
 

@@ -59,6 +59,12 @@ TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
   // 1 % is many standard errors wide.
   EXPECT_NEAR(joint["parameters"]["coulomb"]["value"].get<double>(), 0.25, 0.0025);
   EXPECT_GT(joint["parameters"]["coulomb"]["standard_error"].get<double>(), 0.0);
+  // The law is the pendulum's: the sandwich is of the classical one's size (within a factor 2,
+  // as in tests/identification/model_mismatch_test.cc), from more than one cluster.
+  EXPECT_NEAR(joint["parameters"]["coulomb"]["robust_standard_error"].get<double>() /
+                  joint["parameters"]["coulomb"]["standard_error"].get<double>(),
+              1.0, 0.5);
+  EXPECT_GE(joint["robust_covariance"]["clusters"].get<long>(), 2);
   EXPECT_TRUE(joint["gains"][0]["condition5"]["satisfied"].get<bool>());
   EXPECT_FALSE(joint["solver_stages"].empty());
   EXPECT_TRUE(joint["estimate_converged"].get<bool>());
