@@ -315,6 +315,44 @@ double variance_factor(const std::vector<double>& r, RobustLoss loss, double c, 
   return (psi2 / dof) / ((dpsi / m) * (dpsi / m));
 }
 
+/// P(χ²_lags > q) for an even number of degrees of freedom 2m: e^{−q/2} Σ_{i<m} (q/2)^i / i!.
+double chi_square_survival_even(double q, int lags) {
+  double term = std::exp(-0.5 * q), sum = 0.0;
+  for (int i = 0; i < lags / 2; ++i) {
+    sum += term;
+    term *= 0.5 * q / (i + 1);
+  }
+  return std::min(1.0, sum);
+}
+
+/// The portmanteau test of ResidualWhiteness on residuals r at sample indices `index`: a pair is
+/// two residuals whose samples are k apart.
+ResidualWhiteness whiteness(const std::vector<double>& r, const std::vector<long>& index) {
+  constexpr int kLags = 10;  // even: chi_square_survival_even
+  ResidualWhiteness w;
+  w.tested = true;
+  w.lags = kLags;
+  double sum2 = 0.0;
+  for (double x : r) sum2 += x * x;
+  const double n = static_cast<double>(r.size());
+  for (int k = 1; k <= kLags; ++k) {
+    double products = 0.0;
+    long pairs = 0;
+    for (std::size_t i = 0; i + k < r.size(); ++i) {
+      if (index[i + k] != index[i] + k) continue;
+      products += r[i] * r[i + k];
+      ++pairs;
+    }
+    if (pairs == 0 || sum2 <= 0.0) continue;
+    const double rho = products / sum2;
+    if (k == 1) w.lag1_autocorrelation = rho;
+    const double z = rho * n / std::sqrt(static_cast<double>(pairs));
+    w.statistic += z * z;
+  }
+  w.p_value = chi_square_survival_even(w.statistic, kLags);
+  return w;
+}
+
 /// One row of a problem's Jacobian for the sandwich: its score, its slope and its cluster.
 struct SandwichRow {
   double psi, slope;
@@ -670,6 +708,7 @@ class JointFit {
       long chains = 0;
       for (const Segment& s : segments_) chains += s.linked ? 0 : 1;
       factor = variance_factor(r, o_.loss, sim_scale_, free_parameters() + 2 * static_cast<int>(chains));
+      result_.whiteness = whiteness(r, index);
     } else {
       configure_theta(problem);
       add_equation_blocks(problem, sign_, ones);
@@ -979,6 +1018,31 @@ class JointFit {
   JointIdentification result_;
 };
 
+nlohmann::json adequacy_json(const JointIdentification& j) {
+  nlohmann::json laws = nlohmann::json::array();
+  for (const LawFit& f : j.laws) {
+    if (!f.error.empty()) {
+      laws.push_back({{"model", f.model}, {"error", f.error}});
+      continue;
+    }
+    laws.push_back({{"model", f.model},
+                    {"samples", f.samples},
+                    {"residual_sum_of_squares", f.residual_sum_of_squares},
+                    {"parameters", f.parameters},
+                    {"bic", f.bic}});
+  }
+  nlohmann::json doc = {{"laws", laws}};
+  if (j.whiteness.tested) {
+    doc["whiteness"] = {{"test", "ljung_box"},
+                        {"lags", j.whiteness.lags},
+                        {"lag1_autocorrelation", j.whiteness.lag1_autocorrelation},
+                        {"statistic", j.whiteness.statistic},
+                        {"p_value", j.whiteness.p_value},
+                        {"white", !(j.whiteness.p_value < kWhitenessPValue)}};
+  }
+  return doc;
+}
+
 nlohmann::json to_json(const ResidualStatistics& s) {
   return {{"count", s.count},
           {"rms", s.rms},
@@ -1057,6 +1121,68 @@ const ParameterEstimate& JointIdentification::parameter(const std::string& name)
   return find_parameter(parameters, name, "identification");
 }
 
+namespace {
+
+/// The fit of JointIdentification's estimate as a LawFit.
+LawFit law_fit(FrictionModel model, const IdentificationOptions& o, const JointIdentification& joint) {
+  const ResidualStatistics& r = o.simulation_error ? joint.position_residuals : joint.equation_residuals;
+  LawFit fit;
+  fit.model = to_string(model);
+  fit.samples = r.count;
+  fit.residual_sum_of_squares = r.rms * r.rms * static_cast<double>(r.count);
+  for (const ParameterEstimate& p : joint.parameters) fit.parameters += p.fitted ? 1 : 0;
+  const double n = static_cast<double>(std::max(1L, r.count));
+  fit.bic = n * std::log(std::max(fit.residual_sum_of_squares, 1e-300) / n) + fit.parameters * std::log(n);
+  return fit;
+}
+
+void add_whiteness_warnings(Identification& id) {
+  for (const JointIdentification& j : id.joints) {
+    const ResidualWhiteness& w = j.whiteness;
+    if (!w.tested || !(w.p_value < kWhitenessPValue)) continue;
+    std::ostringstream out;
+    out << std::setprecision(4) << "joint " << j.joint
+        << ": the position residuals are not white (Ljung-Box Q = " << w.statistic << " over " << w.lags
+        << " lags, p = " << w.p_value << " < " << kWhitenessPValue << "; lag-1 autocorrelation "
+        << w.lag1_autocorrelation
+        << "): the law misses part of the joint's dynamics, so the classical standard errors are too small (use the "
+           "robust ones) and the parameters are the law's best fit to this motion, not the joint's";
+    id.warnings.push_back(out.str());
+  }
+}
+
+}  // namespace
+
+void compare_laws(const MotionLog& log, Identification& id) {
+  const FrictionModel chosen = id.options.model;
+  for (JointIdentification& j : id.joints) j.laws = {law_fit(chosen, id.options, j)};
+  for (FrictionModel other : {FrictionModel::kCoulombViscous, FrictionModel::kStribeck}) {
+    if (other == chosen) continue;
+    IdentificationOptions o = id.options;
+    o.model = other;
+    try {
+      const Identification fit = identify(log, o);
+      for (std::size_t j = 0; j < id.joints.size(); ++j) id.joints[j].laws.push_back(law_fit(other, o, fit.joints[j]));
+    } catch (const std::exception& e) {
+      for (JointIdentification& j : id.joints) j.laws.push_back({.model = to_string(other), .error = e.what()});
+    }
+  }
+  for (const JointIdentification& j : id.joints) {
+    const LawFit& mine = j.laws.front();
+    for (std::size_t k = 1; k < j.laws.size(); ++k) {
+      const LawFit& other = j.laws[k];
+      if (!other.error.empty() || other.samples != mine.samples || !(mine.bic - other.bic > kClearlyWorseBic)) continue;
+      std::ostringstream out;
+      out << std::setprecision(4) << "joint " << j.joint << ": the " << other.model
+          << " law fits the log clearly better than the chosen " << mine.model << " (BIC " << other.bic << " against "
+          << mine.bic << ", lower by " << mine.bic - other.bic << " > " << kClearlyWorseBic
+          << "; residual sum of squares " << other.residual_sum_of_squares << " against "
+          << mine.residual_sum_of_squares << " over " << mine.samples << " samples): consider --model " << other.model;
+      id.warnings.push_back(out.str());
+    }
+  }
+}
+
 Identification identify(const MotionLog& log, const IdentificationOptions& options) {
   options.validate();
   require(log.joints() >= 1 && log.samples() >= 3, "identification: the log is empty");
@@ -1070,6 +1196,7 @@ Identification identify(const MotionLog& log, const IdentificationOptions& optio
       result.joints.push_back(JointFit<StribeckFriction>(log, j, options).run());
     }
   }
+  add_whiteness_warnings(result);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -1114,6 +1241,7 @@ nlohmann::json to_json(const Identification& id) {
           {{"equation_error_N_m", to_json(j.equation_residuals)}, {"position_rad", to_json(j.position_residuals)}}},
          {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
          {"robust_covariance", {{"kind", "sandwich, clustered"}, {"clusters", j.robust_clusters}}},
+         {"adequacy", adequacy_json(j)},
          {"f_plus",
           {{"value", j.f_plus.total},
            {"k_sigma", id.options.k_sigma},
@@ -1131,7 +1259,7 @@ nlohmann::json to_json(const Identification& id) {
          {"estimate_stage", j.stages.at(j.estimate_stage).name},
          {"estimate_converged", j.estimate_converged()}});
   }
-  return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"joints", joints}};
+  return {{"options", id.options.describe()}, {"seconds", id.seconds}, {"warnings", id.warnings}, {"joints", joints}};
 }
 
 long fit_csv_stride(long samples, long max_rows) {

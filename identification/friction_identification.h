@@ -111,6 +111,31 @@ struct ResidualStatistics {
   long beyond_3_sigma = 0;    ///< residuals beyond 3 robust sigmas (outliers)
 };
 
+/// Whether the position residuals of the simulation-error fit are white, as they are when the
+/// law is the joint's and the sensor noise is white (the portmanteau test of Ljung and Box 1978,
+/// over pairs of samples k apart: z_k = ρ_k n / sqrt(n_k) for n residuals and n_k pairs,
+/// Q = Σ_{k=1..lags} z_k², χ² with `lags` degrees of freedom when the residuals are white).
+struct ResidualWhiteness {
+  bool tested = false;  ///< false for the equation error alone (its smoother correlates them)
+  int lags = 0;
+  double lag1_autocorrelation = 0.0;  ///< ρ_1
+  double statistic = 0.0;             ///< Q
+  double p_value = 1.0;               ///< P(χ²_lags > Q)
+};
+
+/// The fit of one law to the log, for the comparison of the laws a user could choose: the
+/// Bayesian information criterion BIC = n ln(RSS / n) + k ln n of the residuals the estimate is
+/// fitted to (positions of the sliding segments, or the equation error), k the law's free
+/// parameters (the segments' states are the same for every law).
+struct LawFit {
+  std::string model;
+  long samples = 0;
+  double residual_sum_of_squares = 0.0;
+  int parameters = 0;
+  double bic = 0.0;
+  std::string error;  ///< why the law could not be fitted (then the rest is unset)
+};
+
 /// f+ of condition (5), term by term (each an acceleration bound).
 struct FPlusBound {
   double velocity_range = 0.0;    ///< |q̇| <= this
@@ -151,6 +176,8 @@ struct JointIdentification {
   /// The clusters of the sandwich covariance: the sliding segments (simulation error), or blocks
   /// of segment_length samples (equation error alone).
   long robust_clusters = 0;
+  ResidualWhiteness whiteness;
+  std::vector<LawFit> laws;  ///< the chosen law first, then the others (compare_laws)
   FPlusBound f_plus;
   std::vector<GainRecommendation> gains;   ///< condition (5), then Levant's rule
   nlohmann::json model;                    ///< the fitted FrictionJoint's describe()
@@ -168,10 +195,24 @@ struct JointIdentification {
 struct Identification {
   IdentificationOptions options;
   std::vector<JointIdentification> joints;
+  /// What makes the estimate doubtful: residuals that are not white, a law clearly worse than
+  /// another (compare_laws), each naming the joint and the numbers.
+  std::vector<std::string> warnings;
   double seconds = 0.0;
 };
 
+/// The residuals are called not white when the portmanteau test's p-value is below this.
+inline constexpr double kWhitenessPValue = 1e-3;
+/// A law is clearly worse than another when its BIC is larger by more than this ("very strong"
+/// evidence for the other, Kass and Raftery 1995).
+inline constexpr double kClearlyWorseBic = 10.0;
+
 Identification identify(const MotionLog& log, const IdentificationOptions& options);
+
+/// Fits every other law to the same log with the same options, lists each joint's fits in
+/// `laws` (the chosen law's first) and adds a warning where the chosen law's BIC exceeds another's
+/// by more than kClearlyWorseBic.
+void compare_laws(const MotionLog& log, Identification& identification);
 
 nlohmann::json to_json(const Identification& identification);
 

@@ -34,6 +34,7 @@ struct IdentifyCommand {
   LogReadOptions read;
   bool known_inertia = false;
   bool accept_no_convergence = false;
+  bool compare_laws = true;
 };
 
 /// Every solve that stopped at its iteration cap is a warning on standard error; an estimate that
@@ -73,6 +74,18 @@ void print_summary(const Identification& id, const MotionLog& log) {
                     p.robust_standard_error.value_or(0.0), p.fitted ? "" : "  (derived)");
       }
     }
+    if (j.whiteness.tested) {
+      std::printf("   residual whiteness: Ljung-Box Q = %.4g over %d lags, p = %.3g; lag-1 autocorrelation %.3f\n",
+                  j.whiteness.statistic, j.whiteness.lags, j.whiteness.p_value, j.whiteness.lag1_autocorrelation);
+    }
+    for (const LawFit& law : j.laws) {
+      if (law.error.empty()) {
+        std::printf("   law %-16s BIC %.6g (%d parameters, %ld samples)\n", law.model.c_str(), law.bic, law.parameters,
+                    law.samples);
+      } else {
+        std::printf("   law %-16s not fitted: %s\n", law.model.c_str(), law.error.c_str());
+      }
+    }
     const FPlusBound& f = j.f_plus;
     std::printf("   f+ = %.6g over |qdot| <= %.4g (k = %g standard errors; %.6g at the estimate):\n", f.total,
                 f.velocity_range, id.options.k_sigma, f.at_estimate);
@@ -95,8 +108,10 @@ void run_identify(const IdentifyCommand& c) {
   const MotionLog log = read_log_csv(c.log_path, c.read);
   IdentificationOptions options = c.options;
   options.fit_inertia = !c.known_inertia;
-  const Identification id = identify(log, options);
+  Identification id = identify(log, options);
+  if (c.compare_laws) compare_laws(log, id);
   print_summary(id, log);
+  for (const std::string& w : id.warnings) std::fprintf(stderr, "stobench identify: warning: %s\n", w.c_str());
   const nlohmann::json doc = {
       {"schema", kIdentificationSchema},
       {"kind", "friction_identification"},
@@ -270,6 +285,8 @@ void add_identify_commands(CLI::App& app) {
       ->capture_default_str();
   identify_cmd->add_flag("--accept-no-convergence", id->accept_no_convergence,
                          "exit 0 even if the estimate's solve stopped at --max-iterations");
+  identify_cmd->add_flag("!--no-law-comparison", id->compare_laws,
+                         "do not fit the other laws to compare them with the chosen one (BIC)");
   identify_cmd->callback([id] { run_identify(*id); });
 
   auto idim = std::make_shared<IdimCommand>();

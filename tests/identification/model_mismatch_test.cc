@@ -252,5 +252,57 @@ TEST(ModelMismatch, RobustStandardErrorsAgreeWithTheClassicalWhereTheLawIsRight)
   }
 }
 
+/// The warnings of an identification and its comparison of the laws, joined (for the messages).
+std::string joined_warnings(const Identification& id) {
+  std::string all;
+  for (const std::string& w : id.warnings) all += w + "\n";
+  return all;
+}
+
+// A LuGre joint (a Stribeck dip in its steady state) fitted as Coulomb–viscous: the misfit runs
+// along each segment, so the residuals are not white, and the Stribeck law fits clearly better;
+// both are warnings. A Coulomb–viscous joint fitted as Coulomb–viscous has neither: its residuals
+// are white (the test's p-value threshold 1e-3 is passed by white residuals in 99.9 % of logs) and
+// the Stribeck law gains nothing worth its two parameters. Measured: p = 0.08 for the matched log;
+// for LuGre Q = 3478 (lag-1 autocorrelation 0.54) and a BIC lower by 1254 for the Stribeck law.
+TEST(ModelAdequacy, ALuGreLogFittedAsCoulombViscousWarnsAndAMatchedLogDoesNot) {
+  const LogNoise noise{
+      .position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1};
+  // The first 2 s of the logs (half the multisine's period) keep the test cheap.
+  const auto first_two_seconds = [](MotionLog log) {
+    const auto n = static_cast<std::ptrdiff_t>(std::lround(2.0 / kDelta) + 1);
+    log.t.resize(n);
+    log.q[0].resize(n);
+    log.u[0].resize(n);
+    return log;
+  };
+  MotionLog lugre = first_two_seconds(simulate(lugre_joint()).log);
+  add_position_noise(lugre, noise);
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog matched = first_two_seconds(simulate(joint).log);
+  add_position_noise(matched, noise);
+  IdentificationOptions o;
+  o.model = FrictionModel::kCoulombViscous;
+
+  Identification wrong = identify(lugre, o);
+  compare_laws(lugre, wrong);
+  const std::string warnings = joined_warnings(wrong);
+  RecordProperty("lugre_warnings", warnings);
+  EXPECT_NE(warnings.find("joint 0: the position residuals are not white"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("joint 0: the stribeck law fits the log clearly better than the chosen coulomb_viscous"),
+            std::string::npos)
+      << warnings;
+  ASSERT_EQ(wrong.joints[0].laws.size(), 2u);
+  EXPECT_EQ(wrong.joints[0].laws[1].model, "stribeck");
+
+  Identification right = identify(matched, o);
+  compare_laws(matched, right);
+  RecordProperty("matched_p_value", std::to_string(right.joints[0].whiteness.p_value));
+  RecordProperty("lugre_p_value", std::to_string(wrong.joints[0].whiteness.p_value));
+  EXPECT_TRUE(right.joints[0].whiteness.tested);
+  EXPECT_EQ(joined_warnings(right), "");
+}
+
 }  // namespace
 }  // namespace stobench

@@ -65,6 +65,12 @@ TEST(IdentifyCommand, SimulatedLogGivesParametersFPlusGainsAndProvenance) {
                   joint["parameters"]["coulomb"]["standard_error"].get<double>(),
               1.0, 0.5);
   EXPECT_GE(joint["robust_covariance"]["clusters"].get<long>(), 2);
+  // The chosen law and the other one, fitted in the same run.
+  ASSERT_EQ(joint["adequacy"]["laws"].size(), 2u);
+  EXPECT_EQ(joint["adequacy"]["laws"][0]["model"], "coulomb_viscous");
+  EXPECT_EQ(joint["adequacy"]["laws"][1]["model"], "stribeck");
+  EXPECT_TRUE(joint["adequacy"]["whiteness"].contains("p_value"));
+  EXPECT_TRUE(doc["results"]["warnings"].is_array());
   EXPECT_TRUE(joint["gains"][0]["condition5"]["satisfied"].get<bool>());
   EXPECT_FALSE(joint["solver_stages"].empty());
   EXPECT_TRUE(joint["estimate_converged"].get<bool>());
@@ -87,14 +93,17 @@ TEST(IdentifyCommand, TheFitTraceOfALongLogIsStridedToItsRowLimit) {
   const std::string log = (dir / "log.csv").string(), out = (dir / "id.json").string();
   run_command({"simulate-log", "pendulum", "--duration", "4", "--noise", "1e-4", "--seed", "5", "--out", log});
   const std::vector<double> t = first_column(log);
-  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "0"});
+  // The stride is all this test is about: no second law fitted.
+  run_command(
+      {"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "0", "--no-law-comparison"});
   // The fit trace prints 12 significant digits: t <= 4 s to within 1e-11 s, far below the step.
   constexpr double kPrinted = 1e-11;
   const std::vector<double> every = first_column(dir / "id_fit.csv");  // 0: every sample
   ASSERT_EQ(every.size(), t.size());
   for (std::size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(every[i], t[i], kPrinted) << i;
   // At most 1000 rows: every k-th sample from the first, k = ceil(n / 1000).
-  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "1000"});
+  run_command({"identify", log, "--gravity", "--inertia", "0.1", "--out", out, "--fit-csv-rows", "1000",
+               "--no-law-comparison"});
   const std::vector<double> strided = first_column(dir / "id_fit.csv");
   const std::size_t k = (t.size() + 999) / 1000;
   ASSERT_GT(k, 1u) << "the log is too short to need a stride";

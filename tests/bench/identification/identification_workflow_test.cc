@@ -122,7 +122,9 @@ TEST(IdentificationWorkflow, MalformedAndMismatchedIdentificationFilesExitTwoNam
   write_json(scenario, short_scenario);
   ASSERT_EQ(run_command(kBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log)).exit_code,
             0);
-  ASSERT_EQ(run_command(kBinary + " identify " + shell_quote(log) + " --out " + shell_quote(id)).exit_code, 0);
+  ASSERT_EQ(run_command(kBinary + " identify " + shell_quote(log) + " --no-law-comparison --out " + shell_quote(id))
+                .exit_code,
+            0);
   const nlohmann::json good = read_json(id);
 
   std::ofstream(dir / "not_json.json") << "{\"schema\": ";
