@@ -48,6 +48,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+double sum_of_squares(const ResidualStatistics& s) { return s.rms * s.rms * static_cast<double>(s.count); }
+
 ResidualStatistics statistics(const std::vector<double>& r) {
   ResidualStatistics s;
   s.count = static_cast<long>(r.size());
@@ -645,7 +647,12 @@ class JointFit {
       init_theta();
       states_ = initial_states;
       shooting_passes(", restart from the initial guess");
-      if (!(result_.position_residuals.robust_sigma < first_residuals.robust_sigma)) {
+      const bool restart_kept = result_.position_residuals.robust_sigma < first_residuals.robust_sigma;
+      result_.starts = {{"the equation error's estimate", sum_of_squares(first_residuals),
+                         std::vector<double>(first.begin(), first.end()), !restart_kept},
+                        {"the initial guess", sum_of_squares(result_.position_residuals),
+                         std::vector<double>(theta_.begin(), theta_.end()), restart_kept}};
+      if (!restart_kept) {
         theta_ = first;
         states_ = first_states;
         result_.position_residuals = first_residuals;
@@ -1018,6 +1025,19 @@ class JointFit {
   JointIdentification result_;
 };
 
+nlohmann::json starts_json(const JointIdentification& j) {
+  nlohmann::json starts = nlohmann::json::array();
+  for (const FitStart& s : j.starts) {
+    nlohmann::json parameters = nlohmann::json::object();
+    for (std::size_t i = 0; i < s.parameters.size(); ++i) parameters[j.parameters[i].name] = s.parameters[i];
+    starts.push_back({{"start", s.start},
+                      {"residual_sum_of_squares", s.residual_sum_of_squares},
+                      {"parameters", parameters},
+                      {"kept", s.kept}});
+  }
+  return starts;
+}
+
 nlohmann::json adequacy_json(const JointIdentification& j) {
   nlohmann::json laws = nlohmann::json::array();
   for (const LawFit& f : j.laws) {
@@ -1129,7 +1149,7 @@ LawFit law_fit(FrictionModel model, const IdentificationOptions& o, const JointI
   LawFit fit;
   fit.model = to_string(model);
   fit.samples = r.count;
-  fit.residual_sum_of_squares = r.rms * r.rms * static_cast<double>(r.count);
+  fit.residual_sum_of_squares = sum_of_squares(r);
   for (const ParameterEstimate& p : joint.parameters) fit.parameters += p.fitted ? 1 : 0;
   const double n = static_cast<double>(std::max(1L, r.count));
   fit.bic = n * std::log(std::max(fit.residual_sum_of_squares, 1e-300) / n) + fit.parameters * std::log(n);
@@ -1152,6 +1172,34 @@ void add_whiteness_warnings(Identification& id) {
 }
 
 }  // namespace
+
+void warn_of_distinct_minima(Identification& id) {
+  for (const JointIdentification& j : id.joints) {
+    if (j.starts.size() < 2) continue;
+    double lowest = j.starts[0].residual_sum_of_squares, highest = lowest;
+    for (const FitStart& s : j.starts) {
+      lowest = std::min(lowest, s.residual_sum_of_squares);
+      highest = std::max(highest, s.residual_sum_of_squares);
+    }
+    if (!(highest - lowest > kDistinctMinima * lowest)) continue;
+    std::ostringstream out;
+    out << std::setprecision(4) << "joint " << j.joint << ": local minima: the shooting fit's starts ended apart (";
+    for (std::size_t k = 0; k < j.starts.size(); ++k) {
+      const FitStart& s = j.starts[k];
+      out << (k ? "; " : "") << "from " << s.start << ": residual sum of squares " << s.residual_sum_of_squares
+          << " rad^2 at";
+      for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+        const ParameterEstimate& p = j.parameters[i];
+        if (p.fitted) out << " " << p.name << " " << s.parameters[i];
+      }
+      out << (s.kept ? ", kept" : "");
+    }
+    out << "): the kept estimate (the smaller robust residual) is the best found, not necessarily the best there is; "
+           "another --inertia start, or "
+           "--stribeck-shape, may find a lower one";
+    id.warnings.push_back(out.str());
+  }
+}
 
 void compare_laws(const MotionLog& log, Identification& id) {
   const FrictionModel chosen = id.options.model;
@@ -1197,6 +1245,7 @@ Identification identify(const MotionLog& log, const IdentificationOptions& optio
     }
   }
   add_whiteness_warnings(result);
+  warn_of_distinct_minima(result);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -1242,6 +1291,7 @@ nlohmann::json to_json(const Identification& id) {
          {"segments", {{"total", j.segments}, {"sliding_used", j.sliding_segments}}},
          {"robust_covariance", {{"kind", "sandwich, clustered"}, {"clusters", j.robust_clusters}}},
          {"adequacy", adequacy_json(j)},
+         {"starts", starts_json(j)},
          {"f_plus",
           {{"value", j.f_plus.total},
            {"k_sigma", id.options.k_sigma},

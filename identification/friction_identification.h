@@ -136,6 +136,15 @@ struct LawFit {
   std::string error;  ///< why the law could not be fitted (then the rest is unset)
 };
 
+/// Where one start of the shooting fit ended: the restarts of a Stribeck fit whose dip the
+/// equation error did not place (the equation error's estimate, then the initial guess).
+struct FitStart {
+  std::string start;
+  double residual_sum_of_squares = 0.0;  ///< of the position residuals [rad²]
+  std::vector<double> parameters;        ///< θ at its end: the friction parameters, J, G, c
+  bool kept = false;                     ///< the lower: the reported estimate
+};
+
 /// f+ of condition (5), term by term (each an acceleration bound).
 struct FPlusBound {
   double velocity_range = 0.0;    ///< |q̇| <= this
@@ -176,6 +185,7 @@ struct JointIdentification {
   /// The clusters of the sandwich covariance: the sliding segments (simulation error), or blocks
   /// of segment_length samples (equation error alone).
   long robust_clusters = 0;
+  std::vector<FitStart> starts;  ///< empty when the shooting fit did not restart
   ResidualWhiteness whiteness;
   std::vector<LawFit> laws;  ///< the chosen law first, then the others (compare_laws)
   FPlusBound f_plus;
@@ -195,19 +205,29 @@ struct JointIdentification {
 struct Identification {
   IdentificationOptions options;
   std::vector<JointIdentification> joints;
-  /// What makes the estimate doubtful: residuals that are not white, a law clearly worse than
-  /// another (compare_laws), each naming the joint and the numbers.
+  /// What makes the estimate doubtful: residuals that are not white, starts that ended in
+  /// different minima, a law clearly worse than another (compare_laws), each naming the joint and
+  /// the numbers.
   std::vector<std::string> warnings;
   double seconds = 0.0;
 };
 
 /// The residuals are called not white when the portmanteau test's p-value is below this.
 inline constexpr double kWhitenessPValue = 1e-3;
+/// Two starts ended in different minima when their residual sums of squares differ by more than
+/// this fraction (passes that end in one minimum agree far closer: each stops at a relative cost
+/// change of 1e-12, and the reweighting passes move the weights by less than this).
+inline constexpr double kDistinctMinima = 1e-2;
 /// A law is clearly worse than another when its BIC is larger by more than this ("very strong"
 /// evidence for the other, Kass and Raftery 1995).
 inline constexpr double kClearlyWorseBic = 10.0;
 
 Identification identify(const MotionLog& log, const IdentificationOptions& options);
+
+/// Adds to `warnings` "local minima" for each joint whose shooting fit's starts ended apart (their
+/// residual sums of squares differ by more than kDistinctMinima), naming where each ended; restarts
+/// that agree say nothing. identify calls it.
+void warn_of_distinct_minima(Identification& identification);
 
 /// Fits every other law to the same log with the same options, lists each joint's fits in
 /// `laws` (the chosen law's first) and adds a warning where the chosen law's BIC exceeds another's

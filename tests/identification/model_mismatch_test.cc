@@ -252,6 +252,15 @@ TEST(ModelMismatch, RobustStandardErrorsAgreeWithTheClassicalWhereTheLawIsRight)
   }
 }
 
+/// The first 2 s of a log (half the multisine's period): a cheaper test.
+MotionLog first_two_seconds(MotionLog log) {
+  const auto n = static_cast<std::size_t>(std::lround(2.0 / kDelta) + 1);
+  log.t.resize(n);
+  log.q[0].resize(n);
+  log.u[0].resize(n);
+  return log;
+}
+
 /// The warnings of an identification and its comparison of the laws, joined (for the messages).
 std::string joined_warnings(const Identification& id) {
   std::string all;
@@ -268,14 +277,6 @@ std::string joined_warnings(const Identification& id) {
 TEST(ModelAdequacy, ALuGreLogFittedAsCoulombViscousWarnsAndAMatchedLogDoesNot) {
   const LogNoise noise{
       .position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1};
-  // The first 2 s of the logs (half the multisine's period) keep the test cheap.
-  const auto first_two_seconds = [](MotionLog log) {
-    const auto n = static_cast<std::ptrdiff_t>(std::lround(2.0 / kDelta) + 1);
-    log.t.resize(n);
-    log.q[0].resize(n);
-    log.u[0].resize(n);
-    return log;
-  };
   MotionLog lugre = first_two_seconds(simulate(lugre_joint()).log);
   add_position_noise(lugre, noise);
   const FrictionJoint<CoulombViscousFriction> joint{
@@ -302,6 +303,38 @@ TEST(ModelAdequacy, ALuGreLogFittedAsCoulombViscousWarnsAndAMatchedLogDoesNot) {
   RecordProperty("lugre_p_value", std::to_string(wrong.joints[0].whiteness.p_value));
   EXPECT_TRUE(right.joints[0].whiteness.tested);
   EXPECT_EQ(joined_warnings(right), "");
+}
+
+// A Stribeck law fitted to a Coulomb–viscous joint: there is no dip for the equation error to
+// place, so the shooting fit restarts from the initial guess. Here both starts end in one minimum
+// (residual sums of squares within 0.05 %, measured), so nothing may be called a local minimum;
+// the same fit with the restart's sum of squares raised by half must be, naming both sums.
+TEST(Restarts, LocalMinimaAreReportedOnlyWhereTheStartsDisagree) {
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog log = simulate(joint).log;
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 3});
+  IdentificationOptions o;
+  o.model = FrictionModel::kStribeck;
+  Identification id = identify(log, o);
+  const std::vector<FitStart>& starts = id.joints[0].starts;
+  ASSERT_EQ(starts.size(), 2u) << "the fit did not restart";
+  RecordProperty("restart_over_first",
+                 std::to_string(starts[1].residual_sum_of_squares / starts[0].residual_sum_of_squares));
+  EXPECT_NE(starts[0].kept, starts[1].kept);
+  EXPECT_NEAR(starts[1].residual_sum_of_squares / starts[0].residual_sum_of_squares, 1.0, kDistinctMinima);
+  for (const std::string& w : id.warnings) EXPECT_EQ(w.find("local minima"), std::string::npos) << w;
+
+  id.warnings.clear();
+  id.joints[0].starts[1].residual_sum_of_squares = 1.5 * starts[0].residual_sum_of_squares;
+  warn_of_distinct_minima(id);
+  ASSERT_EQ(id.warnings.size(), 1u);
+  const std::string& w = id.warnings[0];
+  EXPECT_NE(w.find("joint 0: local minima"), std::string::npos) << w;
+  EXPECT_NE(w.find("from the equation error's estimate: residual sum of squares"), std::string::npos) << w;
+  EXPECT_NE(w.find("from the initial guess: residual sum of squares"), std::string::npos) << w;
+  EXPECT_NE(w.find("stribeck_velocity"), std::string::npos) << w;
 }
 
 }  // namespace
