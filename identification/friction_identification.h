@@ -22,10 +22,14 @@
 // Bounds keep every friction parameter >= 0 and Fs >= Fc. A robust loss (Huber or Cauchy) guards
 // against outliers; the covariance (ceres::Covariance at the solution, with Huber's sandwich
 // factor E[ψ²]/E[ψ']² for a robust loss, Huber 1981 §7.6) gives standard errors and
-// correlations.
+// correlations. Those assume the law is the joint's, so its residuals are white noise; a second,
+// robust covariance does not: the sandwich A⁻¹ B A⁻¹ (Huber 1967, White 1982) with the scores
+// summed over each shooting segment before B is formed (clustered, Liang and Zeger 1986), since a
+// law that misses the joint's friction leaves residuals correlated along a segment.
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +79,9 @@ struct ParameterEstimate {
   double value = 0.0;
   double standard_error = 0.0;
   bool fitted = true;  ///< false: held at its given value (standard error 0)
+  /// The sandwich's standard error, which holds when the law is not the joint's (friction
+  /// identification only; see JointIdentification::robust_clusters).
+  std::optional<double> robust_standard_error;
 };
 
 /// The estimate named `name` of a fit's list (throws std::invalid_argument naming the fit, `what`).
@@ -102,6 +109,40 @@ struct ResidualStatistics {
   double max_abs = 0.0;
   double robust_sigma = 0.0;  ///< 1.4826 × the median absolute residual
   long beyond_3_sigma = 0;    ///< residuals beyond 3 robust sigmas (outliers)
+};
+
+/// Whether the position residuals of the simulation-error fit are white, as they are when the
+/// law is the joint's and the sensor noise is white (the portmanteau test of Ljung and Box 1978,
+/// over pairs of samples k apart: z_k = ρ_k n / sqrt(n_k) for n residuals and n_k pairs,
+/// Q = Σ_{k=1..lags} z_k², χ² with `lags` degrees of freedom when the residuals are white).
+struct ResidualWhiteness {
+  bool tested = false;  ///< false for the equation error alone (its smoother correlates them)
+  int lags = 0;
+  double lag1_autocorrelation = 0.0;  ///< ρ_1
+  double statistic = 0.0;             ///< Q
+  double p_value = 1.0;               ///< P(χ²_lags > Q)
+};
+
+/// The fit of one law to the log, for the comparison of the laws a user could choose: the
+/// Bayesian information criterion BIC = n ln(RSS / n) + k ln n of the residuals the estimate is
+/// fitted to (positions of the sliding segments, or the equation error), k the law's free
+/// parameters (the segments' states are the same for every law).
+struct LawFit {
+  std::string model;
+  long samples = 0;
+  double residual_sum_of_squares = 0.0;
+  int parameters = 0;
+  double bic = 0.0;
+  std::string error;  ///< why the law could not be fitted (then the rest is unset)
+};
+
+/// Where one start of the shooting fit ended: the restarts of a Stribeck fit whose dip the
+/// equation error did not place (the equation error's estimate, then the initial guess).
+struct FitStart {
+  std::string start;
+  double residual_sum_of_squares = 0.0;  ///< of the position residuals [rad²]
+  std::vector<double> parameters;        ///< θ at its end: the friction parameters, J, G, c
+  bool kept = false;                     ///< the lower: the reported estimate
 };
 
 /// f+ of condition (5), term by term (each an acceleration bound).
@@ -141,6 +182,12 @@ struct JointIdentification {
   std::size_t estimate_stage = 0;  ///< the stage whose solution is the reported estimate
   long sliding_segments = 0;
   long segments = 0;
+  /// The clusters of the sandwich covariance: the sliding segments (simulation error), or blocks
+  /// of segment_length samples (equation error alone).
+  long robust_clusters = 0;
+  std::vector<FitStart> starts;  ///< empty when the shooting fit did not restart
+  ResidualWhiteness whiteness;
+  std::vector<LawFit> laws;  ///< the chosen law first, then the others (compare_laws)
   FPlusBound f_plus;
   std::vector<GainRecommendation> gains;   ///< condition (5), then Levant's rule
   nlohmann::json model;                    ///< the fitted FrictionJoint's describe()
@@ -158,10 +205,34 @@ struct JointIdentification {
 struct Identification {
   IdentificationOptions options;
   std::vector<JointIdentification> joints;
+  /// What makes the estimate doubtful: residuals that are not white, starts that ended in
+  /// different minima, a law clearly worse than another (compare_laws), each naming the joint and
+  /// the numbers.
+  std::vector<std::string> warnings;
   double seconds = 0.0;
 };
 
+/// The residuals are called not white when the portmanteau test's p-value is below this.
+inline constexpr double kWhitenessPValue = 1e-3;
+/// Two starts ended in different minima when their residual sums of squares differ by more than
+/// this fraction (passes that end in one minimum agree far closer: each stops at a relative cost
+/// change of 1e-12, and the reweighting passes move the weights by less than this).
+inline constexpr double kDistinctMinima = 1e-2;
+/// A law is clearly worse than another when its BIC is larger by more than this ("very strong"
+/// evidence for the other, Kass and Raftery 1995).
+inline constexpr double kClearlyWorseBic = 10.0;
+
 Identification identify(const MotionLog& log, const IdentificationOptions& options);
+
+/// Adds to `warnings` "local minima" for each joint whose shooting fit's starts ended apart (their
+/// residual sums of squares differ by more than kDistinctMinima), naming where each ended; restarts
+/// that agree say nothing. identify calls it.
+void warn_of_distinct_minima(Identification& identification);
+
+/// Fits every other law to the same log with the same options, lists each joint's fits in
+/// `laws` (the chosen law's first) and adds a warning where the chosen law's BIC exceeds another's
+/// by more than kClearlyWorseBic.
+void compare_laws(const MotionLog& log, Identification& identification);
 
 nlohmann::json to_json(const Identification& identification);
 

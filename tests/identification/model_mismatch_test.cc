@@ -12,6 +12,7 @@
 
 #include "identification/friction_identification.h"
 #include "identification/log_generator.h"
+#include "stobench/plants/coulomb_viscous_friction.h"
 #include "stobench/plants/friction_joint.h"
 #include "stobench/plants/lugre_friction.h"
 #include "stobench/plants/stribeck_friction.h"
@@ -179,6 +180,161 @@ TEST(ModelMismatch, FPlusBoundsTheTruthAsTheLogResolvesItInEverySeed) {
     RecordProperty(c.name, "f+ / resolved true bound " + std::to_string(lowest) + " to " + std::to_string(highest) +
                                ", f+ / full-resolution true bound >= " + std::to_string(lowest_full));
   }
+}
+
+}  // namespace
+}  // namespace stobench
+
+namespace stobench {
+namespace {
+
+// The robust (sandwich) standard errors where the law is wrong, against the pseudo-true value:
+// what the chosen law converges to on the noise-free truth, the fit of the same log without its
+// sensor noise (the best the law can do on this motion; the physical truth has no value of a
+// law it is not). Over 20 noise seeds of the LuGre joint's log fitted as Coulomb–viscous, the
+// robust ±2σ must cover the pseudo-true value in at least 17: an honest 95.4 % interval covers
+// fewer with probability 1.2 % (binomial, n = 20). The classical ±2σ covers it in none for Fc and
+// σ2 (measured: 0, 0 and 13 of 20 for Fc, σ2 and J), so the case does tell them apart. What moves
+// the noisy fits from the pseudo-true value is mostly one shift common to all seeds (Fc +0.0017,
+// σ2 −0.0016, 6 classical σ; their spread over seeds is the classical σ): the Huber loss, whose
+// scale follows the residuals, weighs the law's misfit differently once there is noise. The
+// robust σ, 5 times the classical, covers that shift (|shift| / robust σ from 0.8 to 1.6).
+TEST(ModelMismatch, RobustStandardErrorsCoverThePseudoTrueValueWhereTheClassicalDoNot) {
+  const MismatchLog lugre = simulate(lugre_joint());
+  IdentificationOptions o;
+  o.model = FrictionModel::kCoulombViscous;
+  const JointIdentification pseudo_true = identify(lugre.log, o).joints[0];
+  const char* names[] = {"coulomb", "viscous", "inertia"};
+  constexpr int kSeeds = 20;
+  constexpr int kLeastCovered = 17;
+  int robust[3] = {}, classical[3] = {};
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    MotionLog log = lugre.log;
+    add_position_noise(log, {.position_std = 1e-4,
+                             .quantization = 1e-4,
+                             .outlier_fraction = 0.0,
+                             .outlier_size = 0.0,
+                             .seed = static_cast<uint64_t>(seed)});
+    const JointIdentification id = identify(log, o).joints[0];
+    for (int i = 0; i < 3; ++i) {
+      const ParameterEstimate& p = id.parameter(names[i]);
+      const double error = std::abs(p.value - pseudo_true.parameter(names[i]).value);
+      ASSERT_TRUE(p.robust_standard_error.has_value()) << names[i];
+      robust[i] += error <= 2.0 * *p.robust_standard_error ? 1 : 0;
+      classical[i] += error <= 2.0 * p.standard_error ? 1 : 0;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    RecordProperty(names[i], "within 2 sigma in " + std::to_string(robust[i]) + " (robust), " +
+                                 std::to_string(classical[i]) + " (classical) of " + std::to_string(kSeeds));
+    EXPECT_GE(robust[i], kLeastCovered) << names[i];
+  }
+  EXPECT_LT(classical[0], kLeastCovered) << "the classical errors cover the pseudo-true value: no mismatch to test";
+}
+
+// Where the law is the joint's, the residuals are white and the sandwich must agree with the
+// classical covariance, which is right there (NoisyLogs in friction_identification_test.cc): the
+// ratio of the standard errors within [0.5, 2] (measured: 0.70, 0.69 and 0.73 for Fc, σ2 and J).
+TEST(ModelMismatch, RobustStandardErrorsAgreeWithTheClassicalWhereTheLawIsRight) {
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog log = simulate(joint).log;
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1});
+  const JointIdentification id = identify(log, IdentificationOptions{}).joints[0];
+  for (const char* name : {"coulomb", "viscous", "inertia"}) {
+    const ParameterEstimate& p = id.parameter(name);
+    ASSERT_TRUE(p.robust_standard_error.has_value()) << name;
+    const double ratio = *p.robust_standard_error / p.standard_error;
+    RecordProperty(name, "robust / classical standard error " + std::to_string(ratio));
+    EXPECT_GT(ratio, 0.5) << name;
+    EXPECT_LT(ratio, 2.0) << name;
+  }
+}
+
+/// The first 2 s of a log (half the multisine's period): a cheaper test.
+MotionLog first_two_seconds(MotionLog log) {
+  const auto n = static_cast<std::size_t>(std::lround(2.0 / kDelta) + 1);
+  log.t.resize(n);
+  log.q[0].resize(n);
+  log.u[0].resize(n);
+  return log;
+}
+
+/// The warnings of an identification and its comparison of the laws, joined (for the messages).
+std::string joined_warnings(const Identification& id) {
+  std::string all;
+  for (const std::string& w : id.warnings) all += w + "\n";
+  return all;
+}
+
+// A LuGre joint (a Stribeck dip in its steady state) fitted as Coulomb–viscous: the misfit runs
+// along each segment, so the residuals are not white, and the Stribeck law fits clearly better;
+// both are warnings. A Coulomb–viscous joint fitted as Coulomb–viscous has neither: its residuals
+// are white (the test's p-value threshold 1e-3 is passed by white residuals in 99.9 % of logs) and
+// the Stribeck law gains nothing worth its two parameters. Measured: p = 0.08 for the matched log;
+// for LuGre Q = 3478 (lag-1 autocorrelation 0.54) and a BIC lower by 1254 for the Stribeck law.
+TEST(ModelAdequacy, ALuGreLogFittedAsCoulombViscousWarnsAndAMatchedLogDoesNot) {
+  const LogNoise noise{
+      .position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1};
+  MotionLog lugre = first_two_seconds(simulate(lugre_joint()).log);
+  add_position_noise(lugre, noise);
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog matched = first_two_seconds(simulate(joint).log);
+  add_position_noise(matched, noise);
+  IdentificationOptions o;
+  o.model = FrictionModel::kCoulombViscous;
+
+  Identification wrong = identify(lugre, o);
+  compare_laws(lugre, wrong);
+  const std::string warnings = joined_warnings(wrong);
+  RecordProperty("lugre_warnings", warnings);
+  EXPECT_NE(warnings.find("joint 0: the position residuals are not white"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("joint 0: the stribeck law fits the log clearly better than the chosen coulomb_viscous"),
+            std::string::npos)
+      << warnings;
+  ASSERT_EQ(wrong.joints[0].laws.size(), 2u);
+  EXPECT_EQ(wrong.joints[0].laws[1].model, "stribeck");
+
+  Identification right = identify(matched, o);
+  compare_laws(matched, right);
+  RecordProperty("matched_p_value", std::to_string(right.joints[0].whiteness.p_value));
+  RecordProperty("lugre_p_value", std::to_string(wrong.joints[0].whiteness.p_value));
+  EXPECT_TRUE(right.joints[0].whiteness.tested);
+  EXPECT_EQ(joined_warnings(right), "");
+}
+
+// A Stribeck law fitted to a Coulomb–viscous joint: there is no dip for the equation error to
+// place, so the shooting fit restarts from the initial guess. Here both starts end in one minimum
+// (residual sums of squares within 0.05 %, measured), so nothing may be called a local minimum;
+// the same fit with the restart's sum of squares raised by half must be, naming both sums.
+TEST(Restarts, LocalMinimaAreReportedOnlyWhereTheStartsDisagree) {
+  const FrictionJoint<CoulombViscousFriction> joint{
+      .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
+  MotionLog log = simulate(joint).log;
+  add_position_noise(
+      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 3});
+  IdentificationOptions o;
+  o.model = FrictionModel::kStribeck;
+  Identification id = identify(log, o);
+  const std::vector<FitStart>& starts = id.joints[0].starts;
+  ASSERT_EQ(starts.size(), 2u) << "the fit did not restart";
+  RecordProperty("restart_over_first",
+                 std::to_string(starts[1].residual_sum_of_squares / starts[0].residual_sum_of_squares));
+  EXPECT_NE(starts[0].kept, starts[1].kept);
+  EXPECT_NEAR(starts[1].residual_sum_of_squares / starts[0].residual_sum_of_squares, 1.0, kDistinctMinima);
+  for (const std::string& w : id.warnings) EXPECT_EQ(w.find("local minima"), std::string::npos) << w;
+
+  id.warnings.clear();
+  id.joints[0].starts[1].residual_sum_of_squares = 1.5 * starts[0].residual_sum_of_squares;
+  warn_of_distinct_minima(id);
+  ASSERT_EQ(id.warnings.size(), 1u);
+  const std::string& w = id.warnings[0];
+  EXPECT_NE(w.find("joint 0: local minima"), std::string::npos) << w;
+  EXPECT_NE(w.find("from the equation error's estimate: residual sum of squares"), std::string::npos) << w;
+  EXPECT_NE(w.find("from the initial guess: residual sum of squares"), std::string::npos) << w;
+  EXPECT_NE(w.find("stribeck_velocity"), std::string::npos) << w;
 }
 
 }  // namespace
