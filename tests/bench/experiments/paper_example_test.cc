@@ -11,6 +11,7 @@
 
 #include "bench/experiments/theorem2_sweep.h"
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 
 namespace stobench {

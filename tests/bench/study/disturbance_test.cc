@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
 #include "stobench/plants/pendulum.h"

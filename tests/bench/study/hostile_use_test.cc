@@ -429,10 +429,13 @@ TEST_F(HostileUse, AStudyOfTooManyCellsIsRefused) {
 
 // Signals.
 
-/// Two cells of 2e6 samples each (about 2.3 s each on one idle core, measured).
+/// Two cells of 2e6 samples each (about 1 s each on one idle core, measured), each simulating its
+/// own truth: with jitter the seed moves the sampling instants, so the cells share no truth (with a
+/// shared one, the second cell is only its estimator's steps, some 30 ms, over before a signal).
 nlohmann::json long_cells_study(const std::string& name) {
   nlohmann::json study = tiny_study(name);
   study["sampling"] = {{"delta", 1e-5}, {"duration", 20.0}};
+  study["measurement"] = {{"jitter", 0.1}};
   study["estimators"].erase(1);
   return study;
 }
@@ -455,9 +458,10 @@ TEST_F(HostileUse, SigtermStopsTheCellInProgressWithCode143KeepingTheFinishedOne
   const auto sent = std::chrono::steady_clock::now();
   ::kill(child, SIGTERM);
   EXPECT_EQ(exit_code_of(child), 143);
-  // A cell is 2e6 samples (about 2 s here, more under the sanitizers); the stop request is seen
-  // every 4096 samples (StopRequest::kSamplesBetweenChecks), a few milliseconds.
-  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::milliseconds(1000))
+  // The cell in progress has about 0.95 s to go (more under the sanitizers); the stop request is
+  // seen every 4096 samples (StopRequest::kSamplesBetweenChecks), a few milliseconds, so half a
+  // second leaves room for a loaded machine and still fails if the cell is waited for.
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::milliseconds(500))
       << "SIGTERM waited for the cell in progress";
   EXPECT_FALSE(fs::exists(study / "table.json"));
   const testing::CommandResult resumed = testing::run_command(run_line(path));

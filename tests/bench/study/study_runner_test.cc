@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -179,6 +180,23 @@ TEST(RunCell, SharedTruthAndReusedBuffersGiveTheCellsComputedFromScratch) {
   // The noise is still the seed's: two seeds of one grid point differ.
   EXPECT_NE(metrics_of(run_cell(cases[0], 0, 0, 7, &cache, &workspace)),
             metrics_of(run_cell(cases[0], 0, 0, 8, &cache, &workspace)));
+}
+
+TEST(RunCell, AStopRequestReachesTheEstimatorsStepsAsWellAsTheTruth) {
+  // With the grid point's truth already in the cache, the only loops left in a cell are the
+  // estimators' steps, so a cell that still throws RunStopped was stopped there; without a cache
+  // the truth's sampling loop sees it first.
+  nlohmann::json j = small_study("stopped");
+  const CaseSpec c = parse_case(parse_scenario(j, "inline").grid[0].scenario, "inline");
+  TruthCache cache(1);
+  CellWorkspace workspace;
+  run_cell(c, 0, 0, 7, &cache, &workspace);
+  const std::atomic<bool> stop{true};
+  EXPECT_THROW(run_cell(c, 0, 0, 8, &cache, &workspace, nullptr, StopRequest(&stop)), RunStopped);
+  EXPECT_THROW(run_cell(c, 0, 0, 8, nullptr, nullptr, nullptr, StopRequest(&stop)), RunStopped);
+  const std::atomic<bool> never{false};
+  EXPECT_EQ(metrics_of(run_cell(c, 0, 0, 8, &cache, &workspace, nullptr, StopRequest(&never))),
+            metrics_of(run_cell(c, 0, 0, 8)));
 }
 
 TEST(RunCell, EveryPlantLawAndControllerRuns) {
