@@ -210,7 +210,10 @@ ModelPlant with_model_parameters(const Plant& plant, ModelPlant model, const nlo
                                    (names.empty() ? std::string("mass") : names.front()) + "\": 1.0}, got " +
                                    json_snippet(values));
   }
-  for (const auto& [name, value] : values.items()) {
+  for (const auto& item : values.items()) {
+    // Named, not a structured binding: clang 14 does not let a lambda capture a binding.
+    const std::string& name = item.key();
+    const nlohmann::json& value = item.value();
     const auto it = std::find_if(known.begin(), known.end(), [&](const auto& k) { return k.first == name; });
     if (it == known.end()) {
       std::string message =
