@@ -10,9 +10,11 @@
 #   cluster    a study submitted with `stobench slurm` to a real, local one-node Slurm, its merged
 #              table checked against a single-machine run (tests/cluster/slurm_study_test.sh);
 #   sanitize   one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the fuzzers'
-#              coverage instrumentation (build-sanitize/): the same tests but one slow Monte Carlo
-#              test and the Python figure test (SANITIZE_EXCLUDE below), then each libFuzzer
-#              target of tests/fuzz for STOBENCH_FUZZ_SECONDS seconds (default 20) from its seed
+#              coverage instrumentation in the sources the fuzzers feed (build-sanitize/): the
+#              same tests but the slowest identifications, two tuner searches, one study table and
+#              the Python figure test (SANITIZE_EXCLUDE below, with why), then each libFuzzer
+#              target of tests/fuzz, one per core at a time, for STOBENCH_FUZZ_SECONDS seconds
+#              (default 20) from its seed
 #              corpus (tests/fuzz/corpus/NAME/), with its dictionary of JSON keys if it has one
 #              (tests/fuzz/NAME.dict), inputs up to 1 MB, and libFuzzer's seed STOBENCH_FUZZ_SEED
 #              (default 1).
@@ -99,11 +101,17 @@ if [ "$quick" -eq 0 ]; then
     "$repo/tests/cluster/slurm_study_test.sh" "$repo/build/bench/stobench"
 fi
 
-# Slow under the sanitizers (about 130 s: 50 Monte Carlo identifications; the model-mismatch test's
-# stiff LuGre truth and 12 identifications): they run in the release stage, and the faster
-# identification tests run their code under the sanitizers. The figure test is Python only: the
-# sanitizers have nothing to check in it.
-SANITIZE_EXCLUDE='NoisyLogs|ModelMismatch|Figures'
+# Slow under the sanitizers, and run in the release stage: the times are CPU seconds under ASan at
+# -O1 on the 2-core machine. The EMPS benchmark's identification on its 24 841 samples (285 s); the
+# model-mismatch file's stiff LuGre truths and repeated identifications (ModelMismatch, 130 s;
+# ModelAdequacy, 26 s; Restarts, 62 s); the gain tuner's exhaustive search and its two-thread rerun
+# (47 s); the noise-sensitivity study's published table (30 s). The code they run is run under the
+# sanitizers by the faster tests of the same units: the log reader and `identify` on simulated logs,
+# the other identification tests, the tuner's held-out tests, the two other published tables. The
+# figure test is Python only: the sanitizers have nothing to check in it.
+SANITIZE_EXCLUDE='EmpsDataset|NoisyLogs|ModelMismatch|ModelAdequacy|Restarts|Figures'
+SANITIZE_EXCLUDE+='|GainTuner.FindsTheBestLambdaOfAnExhaustiveSearch|GainTuner.IsDeterministicForASeedWhateverTheThreads'
+SANITIZE_EXCLUDE+='|PublishedTable.AFreshRunGivesTheCommittedRows/"noise_sensitivity"'
 
 if [ "$quick" -eq 0 ]; then
   begin_stage sanitize "one clang build with ASan + UBSan for the suite and the fuzzers"
@@ -112,17 +120,31 @@ if [ "$quick" -eq 0 ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     run_ctest "$repo/build-sanitize" sanitize -E "$SANITIZE_EXCLUDE"
 
-  echo "== fuzzing: each target for ${fuzz_seconds} s"
+  # One fuzzer per core at a time; each writes its exit status beside its log.
+  echo "== fuzzing: each target for ${fuzz_seconds} s, $(nproc) at a time"
+  artifacts="$repo/build-sanitize/artifacts"  # kept: a crashing input is the regression test to write
+  mkdir -p "$artifacts"
+  fuzz() {
+    local name="$1" target="$1_fuzzer" work="$log_dir/corpus-$1_fuzzer" status=0
+    mkdir -p "$work"
+    cp "$repo/tests/fuzz/corpus/$name"/* "$work"/
+    local dict=()
+    if [ -f "$repo/tests/fuzz/$name.dict" ]; then dict=(-dict="$repo/tests/fuzz/$name.dict"); fi
+    "$repo/build-sanitize/tests/fuzz/$target" "$work" -max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=1048576 "${dict[@]}" -artifact_prefix="$artifacts/$target-" -print_final_stats=1 \
+      >"$log_dir/$target.log" 2>&1 || status=$?
+    echo "$status" >"$log_dir/$target.status"
+  }
+  fuzz_names=()
   for corpus in "$repo"/tests/fuzz/corpus/*/; do
-    target="$(basename "$corpus")_fuzzer"
-    work="$log_dir/corpus-$target"
-    artifacts="$repo/build-sanitize/artifacts"  # kept: a crashing input is the regression test to write
-    mkdir -p "$work" "$artifacts"
-    cp "$corpus"/* "$work"/
-    dict=()
-    if [ -f "$repo/tests/fuzz/$(basename "$corpus").dict" ]; then dict=(-dict="$repo/tests/fuzz/$(basename "$corpus").dict"); fi
-    if "$repo/build-sanitize/tests/fuzz/$target" "$work" -max_total_time="$fuzz_seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
-         -max_len=1048576 "${dict[@]}" -artifact_prefix="$artifacts/$target-" -print_final_stats=1 >"$log_dir/$target.log" 2>&1; then
+    fuzz_names+=("$(basename "$corpus")")
+    fuzz "${fuzz_names[-1]}" &
+    if [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; then wait -n || true; fi
+  done
+  wait
+  for name in "${fuzz_names[@]}"; do
+    target="${name}_fuzzer"
+    if [ "$(cat "$log_dir/$target.status")" = 0 ]; then
       echo "fuzz: $target ran ${fuzz_seconds} s with no crash ($(grep -m1 -Eo 'stat::number_of_executed_units: *[0-9]+' "$log_dir/$target.log" | grep -Eo '[0-9]+') inputs)"
       passed=$((passed + 1))
     else
