@@ -39,7 +39,14 @@ function(stobench_add_test name)
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   stobench_test_settings(${name} GTest::gtest_main ${ARG_LIBS})
   stobench_use_pch(FROM stobench_test_pch ${name})
-  add_dependencies(${name} stobench)
+  # Many tests run the CLI (STOBENCH_BINARY), so it is built before they link. With Ninja that is
+  # a dependency of the link only: add_dependencies would hold back the tests' compiles until the
+  # CLI is linked, leaving a core idle while its last sources compile.
+  if(CMAKE_GENERATOR MATCHES "Ninja")
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:stobench>)
+  else()
+    add_dependencies(${name} stobench)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
