@@ -5,11 +5,20 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 mapfile -t files < <(git ls-files --cached --others --exclude-standard -- '*.h' '*.cc' | sort -u)
-unformatted=()
-for file in "${files[@]}"; do
-  [ -f "$file" ] || continue
-  if ! clang-format --dry-run --Werror "$file" >/dev/null 2>&1; then unformatted+=("$file"); fi
-done
+# clang-format names each file it would change in its diagnostics ("FILE:LINE:COL: error: ...");
+# it runs on batches of files, one batch per core at a time (a process per file costs ten times more).
+existing=()
+for file in "${files[@]}"; do [ -f "$file" ] && existing+=("$file"); done
+report="$(mktemp)"
+trap 'rm -f "$report"' EXIT
+status=0
+printf '%s\0' "${existing[@]}" | xargs -0 -P "$(nproc)" -n 32 clang-format --dry-run --Werror >"$report" 2>&1 || status=$?
+mapfile -t unformatted < <(sed -n -E 's/^(.*):[0-9]+:[0-9]+: error: code should be clang-formatted.*/\1/p' "$report" | sort -u)
+if [ "$status" -ne 0 ] && [ ${#unformatted[@]} -eq 0 ]; then
+  echo "format: clang-format failed (exit $status) without naming a file to format; its output:" >&2
+  cat "$report" >&2
+  exit 1
+fi
 if [ ${#unformatted[@]} -gt 0 ]; then
   echo "format: ${#unformatted[@]} of ${#files[@]} C++ files are not formatted as .clang-format says:" >&2
   printf '  %s\n' "${unformatted[@]}" >&2
