@@ -24,5 +24,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" -eq 0 ]; then as_root=(); else as_root=(sudo); fi
   export DEBIAN_FRONTEND=noninteractive
   "${as_root[@]}" apt-get update -qq
-  "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # On CI (CI=true, a throwaway machine) dpkg skips its fsync after each file: measured on a fresh
+  # Debian 12 with the packages already downloaded, 6 min 0 s with it and 2 min 59 s without. On a
+  # user's machine it keeps them, so a crash during the install cannot leave a package half-written.
+  unsafe_io=()
+  if [ "${CI:-}" = "true" ]; then unsafe_io=(-o Dpkg::Options::=--force-unsafe-io); fi
+  "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${unsafe_io[@]}" "${missing[@]}"
 fi
