@@ -6,4 +6,9 @@ target_link_libraries(stobench PRIVATE bench_experiments bench_tuning bench_iden
                       CLI11::CLI11)
 # build/bench/stobench, the path the README and scripts use.
 set_target_properties(stobench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-stobench_use_pch(FROM stobench_ceres_pch stobench)
+# Its own precompiled header, with CLI11's: every subcommand file includes CLI11 (commands.h), and
+# parsing it once saves each about a quarter of its compile (slurm_commands.cc under the sanitizers:
+# 26.8 s of CPU with the shared header, 19.4 s with this one).
+if(TARGET stobench_pch)
+  target_precompile_headers(stobench PRIVATE ${STOBENCH_PCH_HEADERS} <ceres/jet.h> <CLI/CLI.hpp>)
+endif()
