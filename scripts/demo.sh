@@ -46,8 +46,10 @@ if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); i
   # The observers on the real encoder, with the gains and model of the project's own fit of DATA_EMPS,
   # against the non-causal zero-phase reference velocity; the traces hold the data, so only the
   # tables, the fit's parameters and one figure are published. The rules' noise is the encoder's
-  # own: its resolution of 5e-8 m over sqrt(12).
-  (cd "$build_dir/emps" && "$stobench" identify DATA_EMPS.csv --model coulomb_viscous --offset --out id.json)
+  # own: its resolution of 5e-8 m over sqrt(12). No law comparison: the log shows no Stribeck dip, so
+  # the Stribeck fit, which costs nine times the chosen one, ends "not identifiable" and compares nothing.
+  (cd "$build_dir/emps" && "$stobench" identify DATA_EMPS.csv --model coulomb_viscous --offset --no-law-comparison \
+    --out id.json)
   cp "$build_dir/emps/id.json" results/emps/id.json
   for run in DATA_EMPS DATA_EMPS_PULSES; do
     (cd "$build_dir/emps" && "$stobench" estimate "$run.csv" --identification id.json --reference zero_phase \

@@ -112,8 +112,9 @@ class Emps(unittest.TestCase):
         published = json.loads((root / "results" / "emps" / "observers_DATA_EMPS.json").read_text())
         with tempfile.TemporaryDirectory() as tmp:
             emps.convert(self.folder, tmp)
+            # As scripts/demo.sh, without the law comparison (a Stribeck fit the log cannot identify).
             fit = subprocess.run([self.binary, "identify", "DATA_EMPS.csv", "--model", "coulomb_viscous", "--offset",
-                                  "--out", "id.json"], capture_output=True, text=True, cwd=tmp)
+                                  "--no-law-comparison", "--out", "id.json"], capture_output=True, text=True, cwd=tmp)
             self.assertEqual(fit.returncode, 0, fit.stderr)
             run = subprocess.run([self.binary, "estimate", "DATA_EMPS.csv", "--identification", "id.json",
                                   "--reference", "zero_phase", "--noise-std", "1.443e-8", "--out", "est"],
@@ -137,7 +138,7 @@ class Emps(unittest.TestCase):
             emps.convert(self.folder, tmp)
             out = Path(tmp) / "id.json"
             run = subprocess.run([self.binary, "identify", str(Path(tmp) / "DATA_EMPS.csv"), "--offset",
-                                  "--inertia", "95", "--no-simulation-error", "--out", str(out)],
+                                  "--inertia", "95", "--no-simulation-error", "--no-law-comparison", "--out", str(out)],
                                  capture_output=True, text=True)
             self.assertEqual(run.returncode, 0, run.stderr)
             log = json.loads(out.read_text())["log"]
