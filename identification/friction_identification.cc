@@ -398,8 +398,27 @@ Eigen::MatrixXd clustered_sandwich(const ceres::CRSMatrix& jacobian, const std::
   return (static_cast<double>(clusters) / (clusters - 1)) * g * g.transpose();
 }
 
-FitStage solve(const std::string& name, ceres::Problem& problem, const IdentificationOptions& o) {
+/// Each iteration of a solve as FitProgress.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const FitProgressReport& report, FitProgress where) : report_(report), where_(std::move(where)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    where_.iteration = summary.iteration;
+    report_(where_);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const FitProgressReport& report_;
+  FitProgress where_;
+};
+
+/// where: the joint, law and samples of the solve, for the progress report.
+FitStage solve(const std::string& name, ceres::Problem& problem, const IdentificationOptions& o, FitProgress where) {
+  where.stage = name;
+  ProgressCallback progress(o.progress, std::move(where));
   ceres::Solver::Options so;
+  if (o.progress) so.callbacks.push_back(&progress);
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.max_iterations;
   so.num_threads = o.threads;
@@ -489,6 +508,24 @@ class JointFit {
     return Law::kParameterCount + (o_.fit_inertia ? 1 : 0) + (o_.fit_gravity ? 1 : 0) + (o_.fit_offset ? 1 : 0);
   }
 
+  /// This fit at a stage that uses `samples` samples, for the progress report.
+  FitProgress where(const std::string& stage, long samples) const {
+    return {.joint = joint_, .law = to_string(o_.model), .stage = stage, .iteration = -1, .samples = samples};
+  }
+
+  void report(const std::string& stage, long samples) const {
+    if (o_.progress) o_.progress(where(stage, samples));
+  }
+
+  /// The samples of the stage: every sample the smoother gives (the equation error), or those of
+  /// the sliding segments (the shooting fit).
+  long stage_samples() const {
+    if (segments_.empty()) return log_.samples() - 2L * o_.smoother_half_width;
+    long samples = 0;
+    for (const Segment& s : segments_) samples += s.length;
+    return samples;
+  }
+
   // ---- 1. Equation error ------------------------------------------------------------------
 
   EquationErrorCost<Law>* equation_cost(long b, long e, const SignFunction& sgn, const std::vector<double>& w) const {
@@ -535,7 +572,8 @@ class JointFit {
       ceres::Problem problem;
       configure_theta(problem);
       add_equation_blocks(problem, sgn, w);
-      result_.stages.push_back(solve("equation_error, tanh width " + describe_value(width), problem, o_));
+      result_.stages.push_back(
+          solve("equation_error, tanh width " + describe_value(width), problem, o_, where("", stage_samples())));
       result_.estimate_stage = result_.stages.size() - 1;
       std::vector<long> index;
       const std::vector<double> r = equation_residuals(sgn, &index);
@@ -689,7 +727,8 @@ class JointFit {
     for (int pass = 0; pass < passes; ++pass) {
       ceres::Problem problem;
       build_simulation_problem(problem, w);
-      result_.stages.push_back(solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_));
+      result_.stages.push_back(
+          solve("simulation_error, pass " + std::to_string(pass + 1) + label, problem, o_, where("", stage_samples())));
       result_.estimate_stage = result_.stages.size() - 1;
       std::vector<long> index;
       const std::vector<double> r = position_residuals(index);
@@ -704,6 +743,7 @@ class JointFit {
 
   void covariance() {
     // (JᵀJ)⁻¹ of the unweighted problem at the solution, times Huber's factor.
+    report("covariance", stage_samples());
     ceres::Problem problem;
     const std::vector<double> ones(log_.samples(), 1.0);
     std::vector<double> r;
@@ -974,6 +1014,7 @@ class JointFit {
 
   void f_plus_and_gains() {
     const long m = o_.smoother_half_width, n = log_.samples();
+    report("f+ and gains", n);
     double a_max = 0.0;
     for (long k = m; k < n - m; ++k) a_max = std::max(a_max, std::abs(a_[k]));
     const double range = o_.velocity_range > 0.0 ? o_.velocity_range : v_max_;

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "identification/fit_progress.h"
 #include "identification/log_csv.h"
 #include "stobench/estimators/gain_design.h"
 
@@ -68,6 +69,10 @@ struct IdentificationOptions {
   bool nominal_viscous = true;  ///< the observer's model holds J, G, c and σ2 q̇ (else no friction)
   double q = 0.5;               ///< the q of condition (5)
   double lambda_safety = 1.1;   ///< λ = this × the λ bound of (5)
+
+  /// Told where the fit is as it runs: each stage's start and each solver iteration (none: silent).
+  /// Not part of describe(): it changes no result.
+  FitProgressReport progress;
 
   void validate() const;
   nlohmann::json describe() const;

@@ -58,10 +58,11 @@ stobench_add_test(super_twisting_step_test estimators/super_twisting_step_test.c
 stobench_add_test(discretization_study_test bench/experiments/discretization_study_test.cc)
 stobench_add_test(log_csv_test identification/log_csv_test.cc LIBS identification)
 stobench_add_test(friction_identification_test identification/friction_identification_test.cc
-                  identification/model_mismatch_test.cc LIBS identification)
+                  identification/model_mismatch_test.cc identification/fit_progress_test.cc LIBS identification)
 stobench_add_test(inverse_dynamics_test identification/zero_phase_filter_test.cc
                   identification/inverse_dynamics_fit_test.cc LIBS identification)
-stobench_add_test(identify_commands_test bench/cli/identify_commands_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/identify_commands.cc
+stobench_add_test(identify_commands_test bench/cli/identify_commands_test.cc bench/cli/identify_memory_test.cc
+                  ${PROJECT_SOURCE_DIR}/bench/cli/identify_commands.cc
                   LIBS bench_identification CLI11::CLI11)
 stobench_add_test(identification_source_test bench/identification/identification_source_test.cc LIBS bench_identification)
 stobench_add_test(identification_logs_test bench/identification/identification_logs_test.cc LIBS bench_identification)

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -108,6 +109,8 @@ void run_identify(const IdentifyCommand& c) {
   const MotionLog log = read_log_csv(c.log_path, c.read);
   IdentificationOptions options = c.options;
   options.fit_inertia = !c.known_inertia;
+  FitProgressLines progress(stderr);  // a long fit's progress on standard error, a line every 5 s
+  options.progress = std::ref(progress);
   Identification id = identify(log, options);
   if (c.compare_laws) compare_laws(log, id);
   print_summary(id, log);
