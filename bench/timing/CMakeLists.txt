@@ -7,9 +7,9 @@ stobench_use_pch(FROM stobench_pch bench_timing_report)
 
 if(STOBENCH_BUILD_BENCHMARKS)
   add_executable(stobench_benchmarks benchmark_main.cc benchmark_inputs.cc simulation_benchmark.cc
-                 step_cost_benchmark.cc step_cost_baselines_benchmark.cc)
-  target_link_libraries(stobench_benchmarks PRIVATE bench_experiments benchmark::benchmark)
-  stobench_use_pch(FROM stobench_pch stobench_benchmarks)
+                 step_cost_benchmark.cc step_cost_baselines_benchmark.cc identification_benchmark.cc)
+  target_link_libraries(stobench_benchmarks PRIVATE bench_experiments identification benchmark::benchmark)
+  stobench_use_pch(FROM stobench_ceres_pch stobench_benchmarks)
   # build/bench/stobench_benchmarks, beside the command line.
   set_target_properties(stobench_benchmarks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
