@@ -609,7 +609,9 @@ class JointFit {
         dir = d;
       }
       if (!sliding) continue;
-      if (!segments_.empty()) segments_.back().linked = segments_.back().begin + segments_.back().length == b;
+      if (!segments_.empty()) {
+        segments_.back().linked = o_.link_segments && segments_.back().begin + segments_.back().length == b;
+      }
       segments_.push_back({b, len, dir, false});
       states_.push_back({y_[b], v_[std::clamp(b, m, n - m - 1)]});
     }
@@ -1159,6 +1161,7 @@ nlohmann::json IdentificationOptions::describe() const {
           {"simulation_error", simulation_error},
           {"max_iterations", max_iterations},
           {"segment_length", segment_length},
+          {"link_segments", link_segments},
           {"substeps", substeps},
           {"sliding_margin", sliding_margin},
           {"loss", to_string(loss)},

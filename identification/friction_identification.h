@@ -57,6 +57,10 @@ struct IdentificationOptions {
   int annealing_steps = 4;       ///< tanh widths max|v| × 10^{-1.5}, ..., in steps of 10^{-1/2}
   bool simulation_error = true;  ///< run fit 2 (otherwise the equation error is the result)
   int segment_length = 100;      ///< samples per shooting segment
+  /// Each sliding segment's end must meet the next one's initial state (one trajectory across
+  /// them); false: every segment starts from its own state, so that a drift of the free
+  /// simulation builds up over one segment at most (a closed-loop log, docs/identification.md).
+  bool link_segments = true;
   int substeps = 1;              ///< RK4 steps per sample interval inside the cost
   double sliding_margin = 0.02;  ///< a segment is sliding if |v| > this × max |v| throughout
   RobustLoss loss = RobustLoss::kHuber;

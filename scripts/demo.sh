@@ -48,9 +48,14 @@ if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); i
   # tables, the fit's parameters and one figure are published. The rules' noise is the encoder's
   # own: its resolution of 5e-8 m over sqrt(12). No law comparison: the log shows no Stribeck dip, so
   # the Stribeck fit, which costs nine times the chosen one, ends "not identifiable" and compares nothing.
+  # Independent shooting segments: the log is closed-loop, and the linked segments' free simulation
+  # drifts (docs/identification.md); that fit is published beside it for the comparison.
   (cd "$build_dir/emps" && "$stobench" identify DATA_EMPS.csv --model coulomb_viscous --offset --no-law-comparison \
-    --out id.json)
+    --independent-segments --out id.json)
   cp "$build_dir/emps/id.json" results/emps/id.json
+  (cd "$build_dir/emps" && "$stobench" identify DATA_EMPS.csv --model coulomb_viscous --offset --no-law-comparison \
+    --out id_linked_segments.json)
+  cp "$build_dir/emps/id_linked_segments.json" results/emps/id_linked_segments.json
   for run in DATA_EMPS DATA_EMPS_PULSES; do
     (cd "$build_dir/emps" && "$stobench" estimate "$run.csv" --identification id.json --reference zero_phase \
       --noise-std 1.443e-8 --out "estimate_$run")

@@ -270,6 +270,9 @@ void add_identify_commands(CLI::App& app) {
   identify_cmd->add_option("--q", id->options.q, "the q of condition (5)")->capture_default_str();
   identify_cmd->add_option("--segment-length", id->options.segment_length, "samples per shooting segment")
       ->capture_default_str();
+  identify_cmd->add_flag("!--independent-segments", id->options.link_segments,
+                         "no continuity between shooting segments: each starts from its own state (for a "
+                         "closed-loop log, whose free simulation drifts)");
   identify_cmd->add_option("--substeps", id->options.substeps, "RK4 steps per sample in the cost")
       ->capture_default_str();
   identify_cmd->add_option("--smoother-half-width", id->options.smoother_half_width, "m of the 2m+1 smoother")

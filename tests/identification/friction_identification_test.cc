@@ -75,6 +75,30 @@ TEST(NoiseFreeLog, StribeckJointIsRecoveredTo1e6) {
   EXPECT_LT(relative_error(id.parameter("inertia").value, truth.inertia), kTolerance);
 }
 
+TEST(IndependentSegments, RecoverTheTruthAndStopTheDriftOfALawThatMissesTheJoint) {
+  // Each segment from its own state (link_segments = false, --independent-segments): on a noise-free
+  // log of the right law the parameters are exact as with the linked segments (tolerance as above).
+  IdentificationOptions o = pendulum_options();
+  o.loss = RobustLoss::kNone;
+  o.link_segments = false;
+  const Pendulum truth = Pendulum::paper();
+  const JointIdentification exact = identify(generate_log(truth, kInput, sampling(3.0), {}).log, o).joints[0];
+  EXPECT_LT(relative_error(exact.parameter("coulomb").value, truth.joint_friction.coulomb), 1e-6);
+  EXPECT_LT(relative_error(exact.parameter("viscous").value, truth.joint_friction.viscous), 1e-6);
+  EXPECT_LT(relative_error(exact.parameter("inertia").value, truth.inertia), 1e-6);
+  // A Stribeck joint fitted as Coulomb–viscous: the linked segments are one free simulation, whose
+  // drift from the missed dip builds up along it; independent segments start again from the log
+  // every 100 samples, so their position residual is far smaller (measured: about 6 times).
+  const GeneratedLog g = generate_log(stribeck_joint(), kInput, sampling(3.0), {});
+  IdentificationOptions cv;
+  cv.inertia = 1.0;
+  cv.loss = RobustLoss::kNone;
+  const double linked = identify(g.log, cv).joints[0].position_residuals.rms;
+  cv.link_segments = false;
+  const double independent = identify(g.log, cv).joints[0].position_residuals.rms;
+  EXPECT_LT(independent, 0.25 * linked) << independent << " rad against " << linked << " rad linked";
+}
+
 TEST(NoisyLogs, TrueValuesLieWithinTwoStandardErrorsInAbout95PercentOfSeeds) {
   const Pendulum truth = Pendulum::paper();
   const GeneratedLog clean = generate_log(truth, kInput, sampling(4.0), {});

@@ -112,10 +112,22 @@ class Emps(unittest.TestCase):
         published = json.loads((root / "results" / "emps" / "observers_DATA_EMPS.json").read_text())
         with tempfile.TemporaryDirectory() as tmp:
             emps.convert(self.folder, tmp)
-            # As scripts/demo.sh, without the law comparison (a Stribeck fit the log cannot identify).
+            # As scripts/demo.sh, without the law comparison (a Stribeck fit the log cannot identify), with
+            # independent shooting segments (a closed-loop log).
             fit = subprocess.run([self.binary, "identify", "DATA_EMPS.csv", "--model", "coulomb_viscous", "--offset",
-                                  "--no-law-comparison", "--out", "id.json"], capture_output=True, text=True, cwd=tmp)
+                                  "--no-law-comparison", "--independent-segments", "--out", "id.json"],
+                                 capture_output=True, text=True, cwd=tmp)
             self.assertEqual(fit.returncode, 0, fit.stderr)
+            # The output-error fit agrees with the benchmark's equation-error reference (Janot, Gautier and
+            # Brunot 2019: M 95.1089, Fv 203.5034, Fc 20.3935, offset -3.1648): each parameter within 3 of
+            # its robust standard errors, which hold when the law is not the machine's (the linked segments'
+            # free simulation drifts on this closed-loop log and put M at 163 kg, 1.7 robust errors off).
+            joint = json.loads((Path(tmp) / "id.json").read_text())["results"]["joints"][0]
+            for name, value in {"inertia": 95.1089, "viscous": 203.5034, "coulomb": 20.3935,
+                                "offset": -3.1648}.items():
+                ours = joint["parameters"][name]
+                self.assertLess(abs(ours["value"] - value), 3.0 * ours["robust_standard_error"], f"{name}: {ours}")
+            self.assertLess(abs(joint["parameters"]["inertia"]["value"] - 95.1089), 0.01 * 95.1089)
             run = subprocess.run([self.binary, "estimate", "DATA_EMPS.csv", "--identification", "id.json",
                                   "--reference", "zero_phase", "--noise-std", "1.443e-8", "--out", "est"],
                                  capture_output=True, text=True, cwd=tmp)
