@@ -111,11 +111,7 @@ TEST(NoisyLogs, TrueValuesLieWithinTwoStandardErrorsInAbout95PercentOfSeeds) {
   for (int seed = 1; seed <= kSeeds; ++seed) {
     MotionLog log = clean.log;
     // σ = 1e-4 rad and a 1e-4 rad quantum (an encoder of ~63000 counts per turn).
-    add_position_noise(log, {.position_std = 1e-4,
-                             .quantization = 1e-4,
-                             .outlier_fraction = 0.0,
-                             .outlier_size = 0.0,
-                             .seed = static_cast<uint64_t>(seed)});
+    add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = static_cast<uint64_t>(seed)});
     const JointIdentification id = identify(log, pendulum_options()).joints[0];
     for (int i = 0; i < 4; ++i) {
       const ParameterEstimate& p = id.parameter(names[i]);
@@ -177,8 +173,7 @@ namespace {
 TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverConverge) {
   const Pendulum truth = Pendulum::paper();
   MotionLog log = generate_log(truth, kInput, sampling(4.0), {}).log;
-  add_position_noise(
-      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 3});
+  add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = 3});
   const JointIdentification id = identify(log, pendulum_options()).joints[0];
   const double f_plus = id.f_plus.total;
   const SuperTwistingGains gains = id.gains[0].gains;  // condition (5)

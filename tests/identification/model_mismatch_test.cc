@@ -154,11 +154,7 @@ TEST(ModelMismatch, FPlusBoundsTheTruthAsTheLogResolvesItInEverySeed) {
     for (int seed = 1; seed <= kSeeds; ++seed) {
       MotionLog log = c.log->log;
       // σ = 1e-4 rad and a 1e-4 rad quantum, as in friction_identification_test.cc.
-      add_position_noise(log, {.position_std = 1e-4,
-                               .quantization = 1e-4,
-                               .outlier_fraction = 0.0,
-                               .outlier_size = 0.0,
-                               .seed = static_cast<uint64_t>(seed)});
+      add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = static_cast<uint64_t>(seed)});
       IdentificationOptions o;
       o.model = c.model;
       const JointIdentification id = identify(log, o).joints[0];
@@ -210,11 +206,7 @@ TEST(ModelMismatch, RobustStandardErrorsCoverThePseudoTrueValueWhereTheClassical
   int robust[3] = {}, classical[3] = {};
   for (int seed = 1; seed <= kSeeds; ++seed) {
     MotionLog log = lugre.log;
-    add_position_noise(log, {.position_std = 1e-4,
-                             .quantization = 1e-4,
-                             .outlier_fraction = 0.0,
-                             .outlier_size = 0.0,
-                             .seed = static_cast<uint64_t>(seed)});
+    add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = static_cast<uint64_t>(seed)});
     const JointIdentification id = identify(log, o).joints[0];
     for (int i = 0; i < 3; ++i) {
       const ParameterEstimate& p = id.parameter(names[i]);
@@ -239,8 +231,7 @@ TEST(ModelMismatch, RobustStandardErrorsAgreeWithTheClassicalWhereTheLawIsRight)
   const FrictionJoint<CoulombViscousFriction> joint{
       .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
   MotionLog log = simulate(joint).log;
-  add_position_noise(
-      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1});
+  add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = 1});
   const JointIdentification id = identify(log, IdentificationOptions{}).joints[0];
   for (const char* name : {"coulomb", "viscous", "inertia"}) {
     const ParameterEstimate& p = id.parameter(name);
@@ -275,8 +266,7 @@ std::string joined_warnings(const Identification& id) {
 // the Stribeck law gains nothing worth its two parameters. Measured: p = 0.08 for the matched log;
 // for LuGre Q = 3478 (lag-1 autocorrelation 0.54) and a BIC lower by 1254 for the Stribeck law.
 TEST(ModelAdequacy, ALuGreLogFittedAsCoulombViscousWarnsAndAMatchedLogDoesNot) {
-  const LogNoise noise{
-      .position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 1};
+  const LogNoise noise{.position_std = 1e-4, .quantization = 1e-4, .seed = 1};
   MotionLog lugre = first_two_seconds(simulate(lugre_joint()).log);
   add_position_noise(lugre, noise);
   const FrictionJoint<CoulombViscousFriction> joint{
@@ -313,8 +303,7 @@ TEST(Restarts, LocalMinimaAreReportedOnlyWhereTheStartsDisagree) {
   const FrictionJoint<CoulombViscousFriction> joint{
       .inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = {.coulomb = 0.25, .viscous = 0.2}};
   MotionLog log = simulate(joint).log;
-  add_position_noise(
-      log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.0, .outlier_size = 0.0, .seed = 3});
+  add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = 3});
   IdentificationOptions o;
   o.model = FrictionModel::kStribeck;
   Identification id = identify(log, o);
