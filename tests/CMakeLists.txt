@@ -49,7 +49,8 @@ stobench_add_test(truth_simulator_test plants/truth_simulator_test.cc)
 stobench_add_test(error_metrics_test bench/metrics/error_metrics_test.cc)
 stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc bench/experiments/study_traces_test.cc)
 stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_knowledge_test.cc
-                  bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc)
+                  bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc
+                  bench/study/scenario_validation_test.cc)
 stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc
                   bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc

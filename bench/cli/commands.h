@@ -26,6 +26,9 @@ void add_paper_commands(CLI::App& app);
 /// run, merge, report, list: studies described by scenario files.
 void add_run_commands(CLI::App& app);
 
+/// validate: scenario files checked without running them, every error of a file listed at once.
+void add_validate_commands(CLI::App& app);
+
 /// discretizations: the super-twisting observer's discrete forms against δ.
 void add_discretization_commands(CLI::App& app);
 

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   stobench::add_paper_commands(app);
   stobench::add_run_commands(app);
+  stobench::add_validate_commands(app);
   stobench::add_discretization_commands(app);
   stobench::add_identify_commands(app);
   stobench::add_estimate_commands(app);

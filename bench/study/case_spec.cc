@@ -236,122 +236,146 @@ std::pair<double, double> read_window(JsonObjectReader& metrics, double duration
   return {w[0], w[1]};
 }
 
+/// The top-level keys of a scenario: its sections. Any other key is an error (with a "did you mean").
+constexpr const char* kScenarioKeys[] = {
+    "schema",        "name",       "description", "seeds",       "units",       "traces",  "identification", "plant",
+    "initial_state", "controller", "sampling",    "measurement", "disturbance", "metrics", "estimators",     "sweep"};
+
 }  // namespace
 
 CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix) {
+  JsonErrorList errors(JsonErrorList::Mode::kStopAtFirst);
+  return parse_case(scenario, prefix, errors);
+}
+
+CaseSpec parse_case(const nlohmann::json& scenario, const std::string& prefix, JsonErrorList& errors) {
   CaseSpec c;
   JsonObjectReader top(scenario, prefix);
-  top.string("schema");
-  top.string("name");
-  top.string("description", "");
-  top.optional("seeds");   // read by parse_scenario
-  top.optional("units");   // read by parse_scenario, for figures and tables
-  top.optional("traces");  // read by parse_scenario: which cells keep their time series
-  // The record of `run --identification` (bench/identification/identification_source.h): what was applied is
-  // already in the estimators; kept for the reader.
-  top.optional("identification");
+  // Every section is marked read first, so that one left unread after an error is not also an unknown key.
+  // seeds, units and traces are read by parse_scenario; identification is the record of `run --identification`
+  // (bench/identification/identification_source.h): what was applied is already in the estimators.
+  for (const char* key : kScenarioKeys) top.optional(key);
+  errors.check("schema", [&] { top.string("schema"); });
+  errors.check("name", [&] { top.string("name"); });
+  errors.check("description", [&] { top.string("description", ""); });
 
-  c.plant = top.required("plant");
   c.plant_path = top.child_path("plant");
+  errors.check("plant", [&] { c.plant = top.required("plant"); });
 
   c.initial_state_path = top.child_path("initial_state");
-  JsonObjectReader x0 = top.object("initial_state");
-  c.q0 = read_vector(x0, "q");
-  c.qdot0 = read_vector(x0, "qdot");
-  x0.finish();
+  errors.check("initial_state", [&] {
+    JsonObjectReader x0 = top.object("initial_state");
+    c.q0 = read_vector(x0, "q");
+    c.qdot0 = read_vector(x0, "qdot");
+    x0.finish();
+  });
 
-  c.controller = top.required("controller");
   c.controller_path = top.child_path("controller");
-  {
+  errors.check("controller", [&] {
+    c.controller = top.required("controller");
     JsonObjectReader ctrl(c.controller, c.controller_path);
     c.feedback = ctrl.choice("feedback", {"true_state", "estimate"}, "true_state") == "estimate"
                      ? ControllerFeedback::kEstimate
                      : ControllerFeedback::kTrueState;
-  }
+  });
 
-  JsonObjectReader sampling = top.object("sampling");
-  c.sampling.delta = sampling.positive_number("delta");
-  c.sampling.duration = sampling.positive_number("duration");
-  c.sampling.truth.max_substep = sampling.positive_number("truth_max_substep", c.sampling.truth.max_substep);
-  c.sampling.truth.min_substeps =
-      static_cast<int>(sampling.integer("truth_min_substeps", c.sampling.truth.min_substeps, 1, 10000));
-  sampling.finish();
+  errors.check("sampling", [&] {
+    JsonObjectReader sampling = top.object("sampling");
+    c.sampling.delta = sampling.positive_number("delta");
+    c.sampling.duration = sampling.positive_number("duration");
+    c.sampling.truth.max_substep = sampling.positive_number("truth_max_substep", c.sampling.truth.max_substep);
+    c.sampling.truth.min_substeps =
+        static_cast<int>(sampling.integer("truth_min_substeps", c.sampling.truth.min_substeps, 1, 10000));
+    sampling.finish();
+  });
   if (const nlohmann::json* m = top.optional("measurement")) {
-    c.sampling.sensor = read_sensor(*m, top.child_path("measurement"));
+    errors.check("measurement", [&] { c.sampling.sensor = read_sensor(*m, top.child_path("measurement")); });
   }
   c.disturbance_path = top.child_path("disturbance");
   if (const nlohmann::json* d = top.optional("disturbance")) {
-    c.sampling.disturbance = read_disturbance(*d, c.disturbance_path);
+    errors.check("disturbance", [&] { c.sampling.disturbance = read_disturbance(*d, c.disturbance_path); });
   }
-  try {
-    c.sampling.validate();
-  } catch (const std::invalid_argument& e) {
-    throw JsonInputError(top.child_path("sampling"), e.what());
-  }
+  errors.check("sampling", {"measurement", "disturbance"}, [&] {
+    try {
+      c.sampling.validate();
+    } catch (const std::invalid_argument& e) {
+      throw JsonInputError(top.child_path("sampling"), e.what());
+    }
+  });
 
   c.min_dwell = 0.1 * c.sampling.duration;
   if (const nlohmann::json* m = top.optional("metrics")) {
-    JsonObjectReader metrics(*m, top.child_path("metrics"));
-    c.position_band = metrics.positive_number("position_band", c.position_band);
-    c.velocity_band = metrics.positive_number("velocity_band", c.velocity_band);
-    c.min_dwell = metrics.non_negative_number("min_dwell", c.min_dwell);
-    if (metrics.has("accuracy_window_start")) {
-      const double start = metrics.non_negative_number("accuracy_window_start", 0.0);
-      if (start >= c.sampling.duration) {
-        throw JsonInputError(metrics.child_path("accuracy_window_start"), "expected a time before the duration " +
-                                                                              describe_value(c.sampling.duration) +
-                                                                              ", got " + describe_value(start));
+    // The window and the accuracy window's start are times of the run, checked against its duration.
+    errors.check("metrics", {"sampling"}, [&] {
+      JsonObjectReader metrics(*m, top.child_path("metrics"));
+      c.position_band = metrics.positive_number("position_band", c.position_band);
+      c.velocity_band = metrics.positive_number("velocity_band", c.velocity_band);
+      c.min_dwell = metrics.non_negative_number("min_dwell", c.min_dwell);
+      if (metrics.has("accuracy_window_start")) {
+        const double start = metrics.non_negative_number("accuracy_window_start", 0.0);
+        if (start >= c.sampling.duration) {
+          throw JsonInputError(metrics.child_path("accuracy_window_start"), "expected a time before the duration " +
+                                                                                describe_value(c.sampling.duration) +
+                                                                                ", got " + describe_value(start));
+        }
+        c.accuracy_window_start = start;
       }
-      c.accuracy_window_start = start;
-    }
-    if (metrics.has("window")) c.window = read_window(metrics, c.sampling.duration);
-    metrics.finish();
+      if (metrics.has("window")) c.window = read_window(metrics, c.sampling.duration);
+      metrics.finish();
+    });
   }
 
-  const nlohmann::json& list = top.required("estimators");
   const std::string list_path = top.child_path("estimators");
-  if (!list.is_array() || list.empty()) {
-    throw JsonInputError(list_path,
-                         "expected a non-empty array of estimators, e.g. [{\"name\": \"super_twisting\", ...}]");
-  }
+  const nlohmann::json* list = nullptr;
+  errors.check("estimators", [&] {
+    list = &top.required("estimators");
+    if (!list->is_array() || list->empty()) {
+      list = nullptr;
+      throw JsonInputError(list_path,
+                           "expected a non-empty array of estimators, e.g. [{\"name\": \"super_twisting\", ...}]");
+    }
+  });
   std::set<std::string> labels;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = list_path + "[" + std::to_string(i) + "]";
-    JsonObjectReader e(list[i], path);
-    EstimatorSpec spec;
-    spec.name = e.string("name");
-    spec.label = e.string("label", spec.name);
-    if (spec.label.empty()) {
-      throw JsonInputError(e.child_path("label"),
-                           "empty label; give the estimator a name for its rows, or leave "
-                           "\"label\" out to use its name");
-    }
-    spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
-    if (spec.params.is_object() && spec.params.contains("rule")) {
-      // The scheme's options are not gains: they pass through a rule unchanged.
-      nlohmann::json rule = spec.params;
-      nlohmann::json scheme = nlohmann::json::object();
-      for (const std::string& key : scheme_option_keys(spec.name)) {
-        if (rule.contains(key)) {
-          scheme[key] = rule[key];
-          rule.erase(key);
-        }
+  for (std::size_t i = 0; list && i < list->size(); ++i) {
+    const std::string section = "estimators[" + std::to_string(i) + "]";
+    errors.check(section, [&] {
+      const std::string path = list_path + "[" + std::to_string(i) + "]";
+      JsonObjectReader e((*list)[i], path);
+      EstimatorSpec spec;
+      spec.name = e.string("name");
+      spec.label = e.string("label", spec.name);
+      if (spec.label.empty()) {
+        throw JsonInputError(e.child_path("label"),
+                             "empty label; give the estimator a name for its rows, or leave "
+                             "\"label\" out to use its name");
       }
-      spec.params = params_by_rule(spec.name, rule, c.sampling, e.child_path("params"));
-      spec.params.update(scheme);
-    }
-    spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
-    spec.initial_estimate = read_initial_estimate(e);
-    spec.path = path;
-    e.finish();
-    if (!labels.insert(spec.label).second) {
-      throw JsonInputError(path + ".label",
-                           "duplicate label \"" + spec.label + "\"; give each estimator its own label");
-    }
-    c.estimators.push_back(std::move(spec));
+      spec.params = e.has("params") ? e.required("params") : nlohmann::json::object();
+      if (spec.params.is_object() && spec.params.contains("rule")) {
+        // The scheme's options are not gains: they pass through a rule unchanged.
+        nlohmann::json rule = spec.params;
+        nlohmann::json scheme = nlohmann::json::object();
+        for (const std::string& key : scheme_option_keys(spec.name)) {
+          if (rule.contains(key)) {
+            scheme[key] = rule[key];
+            rule.erase(key);
+          }
+        }
+        spec.params = params_by_rule(spec.name, rule, c.sampling, e.child_path("params"));
+        spec.params.update(scheme);
+      }
+      spec.model_terms = read_model_terms(e.optional("model"), e.child_path("model"), spec);
+      spec.initial_estimate = read_initial_estimate(e);
+      spec.path = path;
+      spec.section = section;
+      e.finish();
+      if (!labels.insert(spec.label).second) {
+        throw JsonInputError(path + ".label",
+                             "duplicate label \"" + spec.label + "\"; give each estimator its own label");
+      }
+      c.estimators.push_back(std::move(spec));
+    });
   }
-  top.optional("sweep");  // expanded by parse_scenario
-  top.finish();
+  errors.check("top_level", [&] { top.finish(); });
   return c;
 }
 
@@ -376,22 +400,35 @@ void check_signal_case(const SignalPlant& signal, const CaseSpec& spec) {
 }  // namespace
 
 void check_case(const CaseSpec& spec) {
-  visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
-    using Plant = std::decay_t<decltype(plant)>;
-    constexpr int N = Plant::kDim;
-    make_controller(spec.controller, spec.controller_path, plant);
-    initial_state<N>(spec);
-    if constexpr (std::is_same_v<Plant, SignalPlant>) check_signal_case(plant, spec);
-    const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
-    if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
-      throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +
-                                                      std::to_string(N) + " (one per joint), got " +
-                                                      std::to_string(disturbed_joints));
-    }
-    for (const EstimatorSpec& e : spec.estimators) {
-      make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
-      initial_estimate_of<N>(e, Vec<N>::Zero());
-    }
+  JsonErrorList errors(JsonErrorList::Mode::kStopAtFirst);
+  check_case(spec, errors);
+}
+
+void check_case(const CaseSpec& spec, JsonErrorList& errors) {
+  errors.check("plant", [&] {
+    visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
+      using Plant = std::decay_t<decltype(plant)>;
+      constexpr int N = Plant::kDim;
+      errors.check("controller", [&] { make_controller(spec.controller, spec.controller_path, plant); });
+      errors.check("initial_state", [&] { initial_state<N>(spec); });
+      if constexpr (std::is_same_v<Plant, SignalPlant>) {
+        errors.check("plant", {"controller", "initial_state", "disturbance"}, [&] { check_signal_case(plant, spec); });
+      }
+      errors.check("disturbance", [&] {
+        const std::size_t disturbed_joints = spec.sampling.disturbance.joints.size();
+        if (disturbed_joints > 1 && disturbed_joints != static_cast<std::size_t>(N)) {
+          throw JsonInputError(spec.disturbance_path, "expected one disturbance for every joint or an array of " +
+                                                          std::to_string(N) + " (one per joint), got " +
+                                                          std::to_string(disturbed_joints));
+        }
+      });
+      for (const EstimatorSpec& e : spec.estimators) {
+        errors.check(e.section, [&] {
+          make_estimator(e.name, e.params, model_of(plant, e), spec.sampling.delta, e.path);
+          initial_estimate_of<N>(e, Vec<N>::Zero());
+        });
+      }
+    });
   });
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/io/json_error_list.h"
 #include "bench/io/json_reader.h"
 #include "bench/registry/plant_registry.h"
 #include "stobench/plants/controller_feedback.h"
@@ -30,7 +31,8 @@ struct EstimatorSpec {
   ModelMismatch mismatch;          ///< the model's parameters off by a fraction
   ModelOverrides model_overrides;  ///< the model's named parameters, friction levels, inertia (plant_registry.h)
   InitialEstimateSpec initial_estimate;
-  std::string path;  ///< its JSON path (the list element), for error messages
+  std::string path;     ///< its JSON path (the list element), for error messages
+  std::string section;  ///< "estimators[i]": its section in a listing of every error (json_error_list.h)
 };
 
 struct CaseSpec {
@@ -57,6 +59,10 @@ struct CaseSpec {
 /// Reads one grid point's scenario (no "sweep"); errors are JsonInputErrors with their paths.
 /// path_prefix is prepended to every path (e.g. the file name).
 CaseSpec parse_case(const nlohmann::json& scenario, const std::string& path_prefix);
+
+/// The same, reading each section through errors (json_error_list.h): with JsonErrorList::Mode::kListAll
+/// the errors of every section are kept there, and the spec holds the sections that were read.
+CaseSpec parse_case(const nlohmann::json& scenario, const std::string& path_prefix, JsonErrorList& errors);
 
 /// The initial state as n coordinates (errors when the scenario gives another count).
 template <int N>
@@ -103,5 +109,9 @@ auto model_of(const Plant& plant, const EstimatorSpec& e) {
 /// Builds everything the case names (plant, controller, estimators) without simulating, so that
 /// a bad value is reported before the study starts.
 void check_case(const CaseSpec& spec);
+
+/// The same, each part checked through errors (with parse_case's errors, so that what a section with an error
+/// left unread is not checked).
+void check_case(const CaseSpec& spec, JsonErrorList& errors);
 
 }  // namespace stobench

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bench/io/json_document.h"
+#include "bench/io/json_error_list.h"
 #include "bench/io/json_reader.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/study_limits.h"
@@ -198,82 +199,103 @@ TraceSelection read_trace_selection(const nlohmann::json& section, const Scenari
   return traces;
 }
 
-Scenario parse_scenario(const nlohmann::json& document, const std::string& source_name) {
+namespace {
+
+/// The axes of "sweep", each checked against base (the scenario without its sweep).
+std::vector<SweepAxis> read_sweep_axes(const nlohmann::json& sweep, const std::string& sweep_path,
+                                       const nlohmann::json& base) {
+  if (!sweep.is_object()) throw JsonInputError(sweep_path, "expected an object of {\"path\": [values...]}");
+  if (sweep.empty()) throw JsonInputError(sweep_path, "empty sweep: remove it, or name at least one parameter");
+  std::vector<SweepAxis> axes;
+  std::size_t total = 1;
+  for (const auto& [path, values] : sweep.items()) {
+    const std::string where = sweep_path + "[\"" + path + "\"]";
+    SweepAxis axis{path, sweep_path_pointer(path, where), read_axis_values(values, where)};
+    // A swept field must be in the scenario with a value of the axis's type (its value when not
+    // swept), so a misspelt path is caught here rather than silently adding a key.
+    const nlohmann::json& like = axis.values.front();
+    if (!base.contains(axis.pointer) || base.at(axis.pointer).is_number() != like.is_number() ||
+        base.at(axis.pointer).is_string() != like.is_string()) {
+      std::string message = std::string("no ") + (like.is_string() ? "string" : "numeric") + " field \"" + path +
+                            "\" in the scenario (give it a value there to sweep it)";
+      std::vector<std::string> known;
+      leaf_paths(base, like, "", known);
+      if (auto near = closest_match(path, known)) message += " (did you mean \"" + *near + "\"?)";
+      throw JsonInputError(where, message);
+    }
+    total *= axis.values.size();
+    if (total > kMaxGridPoints) throw JsonInputError(sweep_path, "the grid has more than 100000 points");
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+/// parse_scenario, each section read through errors (json_error_list.h).
+Scenario read_scenario(const nlohmann::json& document, const std::string& source_name, JsonErrorList& errors) {
   const std::string root = source_name + ": $";
   JsonObjectReader top(document, root);
-  const std::string schema = top.string("schema");
-  if (schema != kScenarioSchema) {
-    throw JsonInputError(top.child_path("schema"),
-                         "expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema + "\"");
-  }
+  errors.check("schema", [&] {
+    const std::string schema = top.string("schema");
+    if (schema != kScenarioSchema) {
+      throw JsonInputError(top.child_path("schema"),
+                           "expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema + "\"");
+    }
+  });
   Scenario s;
   s.source = document;
   s.source.erase("fingerprint");
   s.source.erase("traces");  // what the study writes, not what it computes (TraceSelection)
   s.fingerprint = scenario_fingerprint(s.source);
   if (const nlohmann::json* recorded = top.optional("fingerprint"); recorded && *recorded != s.fingerprint) {
-    throw JsonInputError(top.child_path("fingerprint"),
-                         json_snippet(*recorded) + " is not this scenario's fingerprint \"" + s.fingerprint +
-                             "\": the file was edited after stobench wrote it; remove the key to run it as a new "
-                             "scenario");
+    errors.check("fingerprint", [&] {
+      throw JsonInputError(top.child_path("fingerprint"),
+                           json_snippet(*recorded) + " is not this scenario's fingerprint \"" + s.fingerprint +
+                               "\": the file was edited after stobench wrote it; remove the key to run it as a new "
+                               "scenario");
+    });
   }
-  s.name = top.string("name");
-  if (!is_single_path_component(s.name)) {
-    throw JsonInputError(top.child_path("name"),
-                         "expected a name of letters, digits, '_', '-' and '.', other than \".\" and \"..\" (it "
-                         "names the study's directory under --out), got " +
-                             json_snippet(top.required("name")));
-  }
-  if (const nlohmann::json* seeds = top.optional("seeds")) {
-    JsonObjectReader r(*seeds, top.child_path("seeds"));
-    const nlohmann::json& base = r.required("base");
-    if (!base.is_number_unsigned() && !(base.is_number_integer() && base.get<std::int64_t>() >= 0)) {
-      throw JsonInputError(r.child_path("base"),
-                           "expected a whole number >= 0 (a 64-bit seed), got " + json_snippet(base));
+  errors.check("name", [&] {
+    s.name = top.string("name");
+    if (!is_single_path_component(s.name)) {
+      throw JsonInputError(top.child_path("name"),
+                           "expected a name of letters, digits, '_', '-' and '.', other than \".\" and \"..\" (it "
+                           "names the study's directory under --out), got " +
+                               json_snippet(top.required("name")));
     }
-    s.base_seed = base.get<std::uint64_t>();
-    s.seed_count = static_cast<int>(r.integer("count", 1, 1, kMaxSeeds));
-    r.finish();
+  });
+  if (const nlohmann::json* seeds = top.optional("seeds")) {
+    errors.check("seeds", [&] {
+      JsonObjectReader r(*seeds, top.child_path("seeds"));
+      const nlohmann::json& base = r.required("base");
+      if (!base.is_number_unsigned() && !(base.is_number_integer() && base.get<std::int64_t>() >= 0)) {
+        throw JsonInputError(r.child_path("base"),
+                             "expected a whole number >= 0 (a 64-bit seed), got " + json_snippet(base));
+      }
+      s.base_seed = base.get<std::uint64_t>();
+      s.seed_count = static_cast<int>(r.integer("count", 1, 1, kMaxSeeds));
+      r.finish();
+    });
   }
 
   if (const nlohmann::json* units = top.optional("units")) {
-    JsonObjectReader r(*units, top.child_path("units"));
-    r.string("position");
-    r.finish();
+    errors.check("units", [&] {
+      JsonObjectReader r(*units, top.child_path("units"));
+      r.string("position");
+      r.finish();
+    });
   }
 
   std::vector<SweepAxis> axes;
   nlohmann::json base = s.source;
   base.erase("sweep");
   if (const nlohmann::json* sweep = top.optional("sweep")) {
-    const std::string sweep_path = top.child_path("sweep");
-    if (!sweep->is_object()) throw JsonInputError(sweep_path, "expected an object of {\"path\": [values...]}");
-    if (sweep->empty()) throw JsonInputError(sweep_path, "empty sweep: remove it, or name at least one parameter");
-    for (const auto& [path, values] : sweep->items()) {
-      const std::string where = sweep_path + "[\"" + path + "\"]";
-      SweepAxis axis{path, sweep_path_pointer(path, where), read_axis_values(values, where)};
-      // A swept field must be in the scenario with a value of the axis's type (its value when not
-      // swept), so a misspelt path is caught here rather than silently adding a key.
-      const nlohmann::json& like = axis.values.front();
-      if (!base.contains(axis.pointer) || base.at(axis.pointer).is_number() != like.is_number() ||
-          base.at(axis.pointer).is_string() != like.is_string()) {
-        std::string message = std::string("no ") + (like.is_string() ? "string" : "numeric") + " field \"" + path +
-                              "\" in the scenario (give it a value there to sweep it)";
-        std::vector<std::string> known;
-        leaf_paths(base, like, "", known);
-        if (auto near = closest_match(path, known)) message += " (did you mean \"" + *near + "\"?)";
-        throw JsonInputError(where, message);
-      }
-      axes.push_back(std::move(axis));
-    }
+    // A sweep with an error leaves the grid to the scenario itself, whose sections are then checked.
+    errors.check("sweep", [&] { axes = read_sweep_axes(*sweep, top.child_path("sweep"), base); });
   }
   // The grid, last axis fastest.
   std::size_t total = 1;
-  for (const SweepAxis& a : axes) {
-    total *= a.values.size();
-    if (total > kMaxGridPoints) throw JsonInputError(top.child_path("sweep"), "the grid has more than 100000 points");
-  }
-  check_cell_count(static_cast<long>(total), s.seed_count, root);
+  for (const SweepAxis& a : axes) total *= a.values.size();
+  errors.check("seeds", [&] { check_cell_count(static_cast<long>(total), s.seed_count, root); });
   for (std::size_t g = 0; g < total; ++g) {
     GridPoint point{{}, base};
     std::size_t rest = g;
@@ -293,23 +315,48 @@ Scenario parse_scenario(const nlohmann::json& document, const std::string& sourc
     std::string where = root;
     if (!axes.empty()) where = source_name + " (grid point " + std::to_string(g) + "): $";
     // Unknown keys at every level are rejected by parse_case, which reads the whole scenario.
-    const CaseSpec c = parse_case(point.scenario, where);
-    check_case(c);
-    check_cell_cost(c, where);
+    const CaseSpec c = parse_case(point.scenario, where, errors);
+    check_case(c, errors);
+    errors.check("sampling", [&] { check_cell_cost(c, where); });
     std::vector<std::string> labels;
     for (const EstimatorSpec& e : c.estimators) labels.push_back(e.label);
     if (g == 0) s.estimator_labels = labels;
-    if (labels != s.estimator_labels) {
+    // (When every error is listed, an estimator with an error is missing from the labels of its grid points.)
+    if (labels.size() == s.estimator_labels.size() && labels != s.estimator_labels) {
       // A swept estimator name without a label would name the rows of every grid point by the first.
-      throw JsonInputError(where + ".estimators",
-                           "the estimators' labels change across the grid; give a swept "
-                           "estimator a \"label\" of its own");
+      errors.check("estimators", [&] {
+        throw JsonInputError(where + ".estimators",
+                             "the estimators' labels change across the grid; give a swept "
+                             "estimator a \"label\" of its own");
+      });
     }
     s.grid.push_back(std::move(point));
   }
-  if (const nlohmann::json* traces = top.optional("traces"))
-    s.traces = read_trace_selection(*traces, s, top.child_path("traces"));
+  if (const nlohmann::json* traces = top.optional("traces")) {
+    errors.check("traces", {"seeds", "sweep"},
+                 [&] { s.traces = read_trace_selection(*traces, s, top.child_path("traces")); });
+  }
   return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const nlohmann::json& document, const std::string& source_name) {
+  JsonErrorList errors(JsonErrorList::Mode::kStopAtFirst);
+  return read_scenario(document, source_name, errors);
+}
+
+std::vector<std::string> scenario_errors(const nlohmann::json& document, const std::string& source_name) {
+  JsonErrorList errors(JsonErrorList::Mode::kListAll);
+  try {
+    read_scenario(document, source_name, errors);
+  } catch (const std::invalid_argument& e) {
+    // An error outside every section (the document is not an object): nothing further can be read.
+    std::vector<std::string> messages = errors.messages();
+    messages.emplace_back(e.what());
+    return messages;
+  }
+  return errors.messages();
 }
 
 Scenario load_scenario(const std::string& path) { return parse_scenario(read_json_file(path), path); }

@@ -80,6 +80,14 @@ TraceSelection read_trace_selection(const nlohmann::json& section, const Scenari
 /// Reads a file (errors name the file, and the line and column of JSON syntax errors).
 Scenario load_scenario(const std::string& path);
 
+/// Every error parse_scenario finds in the document when it reads on past the first (`stobench validate`): the
+/// first error of each independent section (the top level, plant, initial_state, controller, sampling,
+/// measurement, disturbance, metrics, each estimator, the sweep, seeds, traces), each as
+/// "<source_name>: <JSON path>: <what to change>". A section that needs another's values (the metrics' window
+/// needs the duration; the controller, the plant) is not checked when that one has an error. Empty when the
+/// scenario is valid.
+std::vector<std::string> scenario_errors(const nlohmann::json& document, const std::string& source_name);
+
 /// The seed of Monte Carlo replicate r: the same for every grid point and estimator (common random
 /// numbers make the comparisons across a sweep sharper). SplitMix64 of base + r.
 std::uint64_t replicate_seed(std::uint64_t base, int replicate);
