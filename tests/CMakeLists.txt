@@ -111,6 +111,12 @@ add_test(NAME Figures.EveryFigureIsLegible
          COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/plots/figure_layout_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(Figures.EveryFigureIsLegible PROPERTIES TIMEOUT 300)
 
+# docs/scenario.schema.json against `stobench validate` on the bad-scenario corpus and the built-in scenarios
+# (python3-jsonschema; scripts/install_deps.sh).
+add_test(NAME Schemas.AgreeWithTheValidatorAndThePublishedFiles
+         COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/study/schema_corpus_test.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:stobench>)
+
 # The EMPS benchmark's files as logs (bench/datasets/emps.py) and its reference fit; reported as
 # skipped when the benchmark's files are not on this machine.
 add_test(NAME EmpsDataset.ChecksumsConversionAndTheLogReader
