@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The published JSON Schema of scenarios against the C++ validator that `stobench run` uses.
+"""The published JSON Schemas against what stobench reads and writes.
 
 Usage: schema_corpus_test.py REPOSITORY_ROOT STOBENCH
 
@@ -9,9 +9,12 @@ Usage: schema_corpus_test.py REPOSITORY_ROOT STOBENCH
     and by the schema too, except the files of SCHEMA_GAPS: what JSON Schema cannot express. Exactly
     those pass the schema, so a new gap fails the test, and so does a listed file the schema starts to
     reject (remove it from the list then). A file that is not JSON is rejected by the schema as by any
-    JSON reader.
+    JSON reader;
+  - docs/table.schema.json passes every results table of results/ (stobench/table/v2, as the study
+    runner writes them), and rejects a copy of one with a required field removed or of a wrong type.
 Exit code 0 when every check holds, 1 with one line per failure otherwise.
 """
+import copy
 import json
 import subprocess
 import sys
@@ -40,13 +43,18 @@ def schema_validator(path):
     return jsonschema.Draft202012Validator(schema)
 
 
+def schema_errors_of(validator, document):
+    """The schema's errors for a document, one line each ([] when it passes)."""
+    return [f"$.{'.'.join(map(str, e.absolute_path))}: {e.message}" for e in validator.iter_errors(document)]
+
+
 def schema_errors(validator, path):
-    """The schema's errors for the file at path, one line each ([] when it passes)."""
+    """The schema's errors for the file at path (a file that is not JSON has that one)."""
     try:
         document = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as e:
         return [f"not JSON: {e}"]
-    return [f"$.{'.'.join(map(str, e.absolute_path))}: {e.message}" for e in validator.iter_errors(document)]
+    return schema_errors_of(validator, document)
 
 
 def files_stobench_accepts(paths):
@@ -85,8 +93,42 @@ def scenario_failures():
     return failures
 
 
+TABLE_SCHEMA = "stobench/table/v2"
+
+
+def table_failures():
+    """docs/table.schema.json passes every published table, and rejects a table with a field removed or of a
+    wrong type (so a schema that accepts anything cannot pass)."""
+    validator = schema_validator(ROOT / "docs/table.schema.json")
+    tables = []
+    for path in sorted((ROOT / "results").rglob("*.json")):
+        document = json.loads(path.read_text(encoding="utf-8"))
+        if isinstance(document, dict) and document.get("schema") == TABLE_SCHEMA:
+            tables.append((path, document))
+    table_files = {path for path, _ in tables}
+    failures = [f"{path}: named table.json, but not a {TABLE_SCHEMA} table"
+                for path in sorted((ROOT / "results").rglob("table.json")) if path not in table_files]
+    if len(tables) < 5:
+        return failures + [f"only {len(tables)} published tables of {TABLE_SCHEMA} under results/"]
+    for path, document in tables:
+        failures += [f"{path}: {e}" for e in schema_errors_of(validator, document)]
+    path, document = tables[0]
+    mutations = {
+        "rows[0].velocity removed": lambda t: t["rows"][0].pop("velocity"),
+        "rows[0].runs a string": lambda t: t["rows"][0].__setitem__("runs", "5"),
+        "rows[0].position.peak.count a fraction": lambda t: t["rows"][0]["position"]["peak"].__setitem__("count", 0.5),
+        "scenario_fingerprint removed": lambda t: t.pop("scenario_fingerprint"),
+    }
+    for what, mutate in mutations.items():
+        mutated = copy.deepcopy(document)
+        mutate(mutated)
+        if not schema_errors_of(validator, mutated):
+            failures.append(f"{path} with {what}: the table schema accepts it")
+    return failures
+
+
 def main():
-    failures = scenario_failures()
+    failures = scenario_failures() + table_failures()
     for f in failures:
         print(f)
     sys.exit(1 if failures else 0)
