@@ -65,9 +65,14 @@ EstimatorOutcome run_one(const nlohmann::json& scenario) {
 }
 
 TEST(SignalPlant, LevantsDifferentiatorOnASineReachesTheAccuracyOrderOfItsSamplingStep) {
-  // Levant (1998, Automatica 34(3), the differentiator with sampled measurements): after a finite
-  // time |q̂ − q| = O(L τ²) and |q̂̇ − q̇| = O(L τ) for the sampling step τ and |q̈| <= L (here
-  // q = sin t, L = 1, Levant's gains λ = 1.5 √L, α = 1.1 L). From x̂(0) = (y(0), 0) the run starts
+  // After a finite time |q̂ − q| <= γ1 τ² and |q̂̇ − q̇| <= γ2 τ for the sampling step τ: Theorem 2 of
+  // Davila, Fridman and Levant (AMCA 2004, the paper this project reproduces) for the sampled
+  // super-twisting observer, of which Levant's differentiator is the case of a zero model; γ1, γ2 depend on
+  // the gains. With |q̈| <= L and Levant's gains λ = 1.5 √L, α = 1.1 L, scaling the signal by k (and L with
+  // it) scales the error equations' solutions by k at the same τ, so the bounds are of the order L τ² and
+  // L τ (here q = sin t, L = 1). Levant's own papers (Automatica 34(3), 1998; Int. J. Control 76(9/10), 2003) are
+  // the usual citation for these sampled-input orders; their statements could not be checked here, the
+  // AMCA paper's Theorem 2 was. From x̂(0) = (y(0), 0) the run starts
   // 1 off in velocity and has converged by t = 6 s; a tenfold smaller step must cut the window's
   // max velocity error by about 10 and the position error by about 100 (accepted: 5..20 and
   // 30..300, the constants of the bounds are not exact at both steps).
