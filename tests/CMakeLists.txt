@@ -56,7 +56,8 @@ stobench_add_test(truth_simulator_test plants/truth_simulator_test.cc)
 stobench_add_test(error_metrics_test bench/metrics/error_metrics_test.cc)
 stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc bench/experiments/study_traces_test.cc)
 stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_knowledge_test.cc
-                  bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc)
+                  bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc
+                  bench/study/scenario_validation_test.cc)
 stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc
                   bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc
@@ -117,6 +118,12 @@ set(STOBENCH_PYTHON /usr/bin/python3 CACHE FILEPATH "the python3 with Debian's m
 add_test(NAME Figures.EveryFigureIsLegible
          COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/plots/figure_layout_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(Figures.EveryFigureIsLegible PROPERTIES TIMEOUT 300)
+
+# docs/scenario.schema.json against `stobench validate` on the bad-scenario corpus and the built-in scenarios
+# (python3-jsonschema; scripts/install_deps.sh).
+add_test(NAME Schemas.AgreeWithTheValidatorAndThePublishedFiles
+         COMMAND ${STOBENCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bench/study/schema_corpus_test.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:stobench>)
 
 # The EMPS benchmark's files as logs (bench/datasets/emps.py) and its reference fit; reported as
 # skipped when the benchmark's files are not on this machine.
