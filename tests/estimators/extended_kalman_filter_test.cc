@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <vector>
 
 #include "stobench/plants/mass_spring.h"
 #include "stobench/plants/nominal_model.h"
@@ -148,6 +149,91 @@ TEST(ExtendedKalmanFilter, AugmentedStateEstimatesTheCoulombLevel) {
     }
   }
   EXPECT_NEAR(sum / count, 2.0, 0.1);
+}
+
+/// The model with acceleration() only: the EKF keeps the full covariance and differentiates it on
+/// dual numbers (its fallback), whatever the model declares.
+template <class Model>
+struct AccelerationOnly {
+  static constexpr int kDim = Model::kDim;
+  Model model;
+  template <typename T>
+  Vec<kDim, T> acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot, const Vec<kDim, T>& u) const {
+    return model.acceleration(t, q, qdot, u);
+  }
+};
+
+/// The paper's pendulum with a smoothed Coulomb term in its model, so that the Jacobian has all
+/// three terms (gravity's cos q, viscous, tanh's derivative).
+PendulumModel pendulum_with_smooth_coulomb() {
+  return PendulumModel(Pendulum::paper(), NominalTerms{.gravity = true,
+                                                       .viscous_friction = true,
+                                                       .dry_friction = true,
+                                                       .dry_friction_sign = SignFunction::tanh(0.05)});
+}
+
+/// Samples of a swinging pendulum with noise, and an input: the filters need not match them, only
+/// see the same ones.
+template <int N>
+std::vector<Sample<N>> swinging_samples(int count, double delta) {
+  Rng rng(0xEC0FFEEULL);
+  std::vector<Sample<N>> samples(count);
+  for (int k = 0; k < count; ++k) {
+    Sample<N>& s = samples[k];
+    s.t = k * delta;
+    for (int j = 0; j < N; ++j) {
+      s.y[j] = (0.5 + 0.2 * j) * std::sin((3.0 + j) * s.t) + 1e-3 * rng.standard_normal();
+      s.u[j] = 0.2 * std::sin((2.0 + 0.5 * j) * s.t);
+    }
+  }
+  return samples;
+}
+
+/// The filters contract (their error poles are inside the unit circle), so two that differ by
+/// rounding stay within a few hundred ulps of each other: the largest difference seen over these
+/// runs is 1.3e-14 relative to 1 + |x_i|, and 1e-13 leaves a margin of 7, far below the change a
+/// wrong Jacobian entry or covariance block makes (it moves the gain, and the estimates, by many
+/// orders of magnitude more within the run).
+constexpr double kFilterRounding = 1e-13;
+
+/// Runs two filters on the same samples and compares their states (q, q̇, c) after every step,
+/// within rel (1 + |x_i|).
+template <class A, class B>
+void expect_same_estimates(A a, B b, const std::vector<Sample<A::kDim>>& samples, double rel, const char* what) {
+  a.reset({});
+  b.reset({});
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    a.step(samples[k]);
+    b.step(samples[k]);
+    for (int i = 0; i < A::kStateDim; ++i) {
+      static double worst = 0;
+      worst = std::max(worst, std::abs(a.state()[i] - b.state()[i]) / (1.0 + std::abs(b.state()[i])));
+      ASSERT_NEAR(a.state()[i], b.state()[i], rel * (1.0 + std::abs(b.state()[i])))
+          << what << ": step " << k << ", state entry " << i;
+    }
+  }
+}
+
+TEST(ExtendedKalmanFilter, AnalyticJacobianGivesTheDualNumbersEstimates) {
+  // The pendulum model's acceleration_jacobian against the dual numbers through acceleration(),
+  // within the filter: the same F to a few ulps at every step (tests/plants/autodiff_models_test.cc
+  // checks the partial derivatives themselves over a grid), so the same estimates to rounding.
+  static_assert(AnalyticJacobianModel<PendulumModel>);
+  static_assert(!AnalyticJacobianModel<AccelerationOnly<PendulumModel>>);
+  const double delta = 1e-3;
+  const std::vector<Sample<1>> samples = swinging_samples<1>(3000, delta);
+  const PendulumModel model = pendulum_with_smooth_coulomb();
+  const EkfParams<1> p = params(1e-6, 1.0, 1e-2, 1.0);
+  expect_same_estimates(ExtendedKalmanFilter<PendulumModel>(model, p, delta),
+                        ExtendedKalmanFilter<AccelerationOnly<PendulumModel>>({model}, p, delta), samples,
+                        kFilterRounding, "ekf");
+  EkfParams<1> augmented = p;
+  augmented.friction_walk_density = Vec<1>(1e-2);
+  augmented.initial_friction_variance = Vec<1>(1.0);
+  augmented.friction_sign_width = 0.05;
+  expect_same_estimates(ExtendedKalmanFilter<PendulumModel, true>(model, augmented, delta),
+                        ExtendedKalmanFilter<AccelerationOnly<PendulumModel>, true>({model}, augmented, delta), samples,
+                        kFilterRounding, "ekf_friction");
 }
 
 TEST(ExtendedKalmanFilter, RejectsAnExactCoulombSignInItsModel) {

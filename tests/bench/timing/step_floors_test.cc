@@ -128,7 +128,10 @@ TEST(StepFloors, LevantFloorIsTheDifferentiatorBitForBit) {
 }
 
 // The decoupled model at n = 1 is the paper's observer model (PlantNominalModel<Pendulum> with
-// gravity and viscous friction), so the floors are the floors of the paper's observer too.
+// gravity and viscous friction), so the floors are the floors of the paper's observer too; its
+// analytic Jacobian is the paper model's (itself checked against dual numbers in
+// tests/plants/autodiff_models_test.cc), bit for bit: the same products, −(M g L/2) cos q / J and
+// −Vs / J.
 TEST(StepFloors, DecoupledModelIsThePaperModelAtOneCoordinate) {
   const PaperObserver paper = make_paper_observer(PaperExampleConfig{});
   const DecoupledPendulumModel<1> decoupled;
@@ -139,6 +142,11 @@ TEST(StepFloors, DecoupledModelIsThePaperModelAtOneCoordinate) {
       for (double u : {-3.0, 1.0}) {
         EXPECT_EQ(decoupled.acceleration(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u))[0],
                   nominal.acceleration(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u))[0]);
+        const AccelerationJacobian<1> analytic = decoupled.acceleration_jacobian(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u));
+        const AccelerationJacobian<1> expected = nominal.acceleration_jacobian(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u));
+        EXPECT_EQ(analytic.acceleration[0], expected.acceleration[0]) << "q = " << q << ", v = " << v;
+        EXPECT_EQ(analytic.d_position[0], expected.d_position[0]) << "q = " << q;
+        EXPECT_EQ(analytic.d_velocity[0], expected.d_velocity[0]);
       }
     }
   }
