@@ -14,6 +14,10 @@
 // dual numbers carry them through the RK4 by the chain rule; any other model is evaluated on the
 // dual numbers. The Coulomb term of a model that contains it must use a smoothed sign
 // (NominalTerms::dry_friction_sign), or its derivative would vanish almost everywhere.
+// Covariance: for a decoupled model (DecoupledModel, estimator.h: f_j depends on coordinate j
+// only) with diagonal P_0, Q and R, F_k and so P_k stay block diagonal, one 2 × 2 (3 × 3 with c)
+// block per coordinate, and the filter keeps n blocks: n independent filters, O(n) per step; any
+// other model keeps the full 2n × 2n (3n × 3n) covariance, O(n³).
 // Process noise: white acceleration of density q_v on each q̇ (the continuous white-noise
 // acceleration model, Bar-Shalom, Li and Kirubarajan, "Estimation with Applications to Tracking
 // and Navigation", §6.2.2: Q_j = q_v [[δ³/3, δ²/2], [δ²/2, δ]]) and q_c δ on each c.
@@ -24,6 +28,7 @@
 // Prediction: P⁻_{k+1} = F_k P⁺_k F_kᵀ + Q.
 
 #include <Eigen/LU>
+#include <array>
 #include <cmath>
 #include <string_view>
 #include <utility>
@@ -54,10 +59,19 @@ template <NominalModel Model, bool kAugmentFriction = false>
 class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kAugmentFriction>, Model::kDim> {
  public:
   static constexpr int kDim = Model::kDim;
-  static constexpr int kStateDim = (kAugmentFriction ? 3 : 2) * kDim;
+  /// The states of one coordinate j: (q_j, q̇_j), and c_j with the friction augmentation.
+  static constexpr int kJointStates = kAugmentFriction ? 3 : 2;
+  static constexpr int kStateDim = kJointStates * kDim;
+  /// The covariance is kept as kBlocks diagonal blocks: one per coordinate for a decoupled model,
+  /// one (the full matrix) otherwise. Block b holds the state entries b, b + kBlocks, ...
+  static constexpr int kBlocks = DecoupledModel<Model> ? kDim : 1;
+  static constexpr int kBlockDim = kStateDim / kBlocks;
+  static constexpr int kBlockMeasurements = kDim / kBlocks;  ///< the positions among a block's entries
   using V = Vec<kDim>;
   using State = Vec<kStateDim>;
   using Covariance = Mat<kStateDim>;
+  using Block = Mat<kBlockDim>;
+  using Blocks = std::array<Block, kBlocks>;
 
   using Params = EkfParams<kDim>;
 
@@ -83,13 +97,14 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
               "ekf: the model's Coulomb term needs a smoothed sign (terms.dry_friction_sign tanh or rational, "
               "width > 0) for its Jacobian, got an exact sign");
     }
-    q_.setZero();
+    for (Block& b : p_) b.setIdentity();
+    for (Block& b : q_) b.setZero();
     for (int j = 0; j < kDim; ++j) {
       const double qv = params_.acceleration_density[j];
-      q_(j, j) = qv * delta_ * delta_ * delta_ / 3.0;
-      q_(j, kDim + j) = q_(kDim + j, j) = qv * delta_ * delta_ / 2.0;
-      q_(kDim + j, kDim + j) = qv * delta_;
-      if constexpr (kAugmentFriction) q_(2 * kDim + j, 2 * kDim + j) = params_.friction_walk_density[j] * delta_;
+      entry(q_, j, j) = qv * delta_ * delta_ * delta_ / 3.0;
+      entry(q_, j, kDim + j) = entry(q_, kDim + j, j) = qv * delta_ * delta_ / 2.0;
+      entry(q_, kDim + j, kDim + j) = qv * delta_;
+      if constexpr (kAugmentFriction) entry(q_, 2 * kDim + j, 2 * kDim + j) = params_.friction_walk_density[j] * delta_;
     }
   }
 
@@ -97,18 +112,25 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     x_.setZero();
     x_.template head<kDim>() = x0.q;
     x_.template segment<kDim>(kDim) = x0.qdot;
-    p_.setZero();
+    for (Block& b : p_) b.setZero();
     for (int j = 0; j < kDim; ++j) {
-      p_(j, j) = params_.initial_position_variance[j];
-      p_(kDim + j, kDim + j) = params_.initial_velocity_variance[j];
-      if constexpr (kAugmentFriction) p_(2 * kDim + j, 2 * kDim + j) = params_.initial_friction_variance[j];
+      entry(p_, j, j) = params_.initial_position_variance[j];
+      entry(p_, kDim + j, kDim + j) = params_.initial_velocity_variance[j];
+      if constexpr (kAugmentFriction) entry(p_, 2 * kDim + j, 2 * kDim + j) = params_.initial_friction_variance[j];
     }
     screen_.clear();
     publish();
   }
 
   /// Sets the covariance (for tests of badly conditioned starts); symmetric positive definite.
-  void set_covariance(const Covariance& p) { p_ = p; }
+  /// With one block per coordinate (a decoupled model) only the blocks' entries are used.
+  void set_covariance(const Covariance& p) {
+    for (int i = 0; i < kStateDim; ++i) {
+      for (int k = 0; k < kStateDim; ++k) {
+        if (i % kBlocks == k % kBlocks) entry(p_, i, k) = p(i, k);
+      }
+    }
+  }
 
   /// A rejected sample (measurement_screen.h) skips the measurement update: x⁺ = x⁻, P⁺ = P⁻, so
   /// the covariance grows over a gap as the model's uncertainty does.
@@ -118,35 +140,29 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
       publish();
       return estimate_;
     }
-    // K = P⁻ Hᵀ (H P⁻ Hᵀ + R)⁻¹ with H = [I 0]: the first kDim columns of P⁻.
-    const Eigen::Matrix<double, kStateDim, kDim> pht = p_.template leftCols<kDim>();
-    Mat<kDim> s = p_.template topLeftCorner<kDim, kDim>();
-    s.diagonal() += params_.measurement_variance;
-    const Eigen::Matrix<double, kStateDim, kDim> k = pht * s.inverse();
-    x_ += k * (y - x_.template head<kDim>());
-    // Joseph form: P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ
-    Covariance i_kh = Covariance::Identity();
-    i_kh.template leftCols<kDim>() -= k;
-    p_ = i_kh * p_ * i_kh.transpose() + k * params_.measurement_variance.asDiagonal() * k.transpose();
-    p_ = 0.5 * (p_ + p_.transpose()).eval();
+    for (int b = 0; b < kBlocks; ++b) update_block(b, y);
     publish();
     return estimate_;
   }
 
   void propagate(const V& u) noexcept {
-    // x⁻ = φ(x⁺, u), F = ∂φ/∂x by forward-mode autodiff.
-    using J = Dual<kStateDim>;
+    // x⁻ = φ(x⁺, u), F = ∂φ/∂x by forward-mode autodiff. A block's entries are seeded with the
+    // block's directions; the blocks of a decoupled model share them (its coordinate j's
+    // derivatives depend on coordinate j's entries only), so the dual numbers are as wide as one
+    // block, not as the state.
+    using J = Dual<kBlockDim>;
     Vec<kStateDim, J> xj;
-    for (int i = 0; i < kStateDim; ++i) xj[i] = J(x_[i], i);
+    for (int i = 0; i < kStateDim; ++i) xj[i] = J(x_[i], i / kBlocks);
     const Vec<kStateDim, J> next = transition<J>(t_, xj, u);
-    Covariance f;
-    for (int i = 0; i < kStateDim; ++i) {
-      x_[i] = next[i].a;
-      f.row(i) = next[i].v.transpose();
+    for (int i = 0; i < kStateDim; ++i) x_[i] = next[i].a;
+    for (int b = 0; b < kBlocks; ++b) {
+      Block f;
+      for (int l = 0; l < kBlockDim; ++l) f.row(l) = next[state_index(b, l)].v.transpose();
+      // P⁻ = F P⁺ Fᵀ + Q
+      Block& p = p_[b];
+      p = f * p * f.transpose() + q_[b];
+      p = 0.5 * (p + p.transpose()).eval();
     }
-    // P⁻ = F P⁺ Fᵀ + Q
-    p_ = f * p_ * f.transpose() + q_;
-    p_ = 0.5 * (p_ + p_.transpose()).eval();
   }
 
   /// φ(x, u): one RK4 step of length δ from time t with u held, on any scalar T.
@@ -166,10 +182,10 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   const Estimate<kDim>& estimate() const { return estimate_; }
   long rejected_measurements() const { return screen_.rejected(); }
   /// The filter's state and covariance: after update the posterior at t_k, after propagate the
-  /// prior at t_{k+1}.
+  /// prior at t_{k+1}. The covariance of a decoupled model is its blocks, zero elsewhere.
   const State& state() const { return x_; }
-  const Covariance& covariance() const { return p_; }
-  const Covariance& process_noise() const { return q_; }
+  Covariance covariance() const { return assembled(p_); }
+  Covariance process_noise() const { return assembled(q_); }
   /// The friction levels c (zero without augmentation).
   V friction_level() const {
     if constexpr (kAugmentFriction) return x_.template tail<kDim>();
@@ -181,6 +197,41 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   const Model& model() const { return model_; }
 
  private:
+  /// The state index of entry l of block b.
+  static constexpr int state_index(int b, int l) { return b + l * kBlocks; }
+  /// Entry (i, k) of the full matrix, in its block (i and k of the same block).
+  static double& entry(Blocks& blocks, int i, int k) { return blocks[i % kBlocks](i / kBlocks, k / kBlocks); }
+  static Covariance assembled(const Blocks& blocks) {
+    Covariance m = Covariance::Zero();
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int l = 0; l < kBlockDim; ++l) {
+        for (int k = 0; k < kBlockDim; ++k) m(state_index(b, l), state_index(b, k)) = blocks[b](l, k);
+      }
+    }
+    return m;
+  }
+
+  /// The measurement update of block b, whose positions are the coordinates b, ...,
+  /// b + kBlockMeasurements − 1 of y.
+  void update_block(int b, const V& y) {
+    Block& p = p_[b];
+    // K = P⁻ Hᵀ (H P⁻ Hᵀ + R)⁻¹ with H = [I 0]: the first kBlockMeasurements columns of P⁻.
+    const Eigen::Matrix<double, kBlockDim, kBlockMeasurements> pht = p.template leftCols<kBlockMeasurements>();
+    const Vec<kBlockMeasurements> r = params_.measurement_variance.template segment<kBlockMeasurements>(b);
+    Mat<kBlockMeasurements> s = p.template topLeftCorner<kBlockMeasurements, kBlockMeasurements>();
+    s.diagonal() += r;
+    const Eigen::Matrix<double, kBlockDim, kBlockMeasurements> k = pht * s.inverse();
+    Vec<kBlockMeasurements> innovation;
+    for (int i = 0; i < kBlockMeasurements; ++i) innovation[i] = y[b + i] - x_[state_index(b, i)];
+    const Vec<kBlockDim> correction = k * innovation;
+    for (int l = 0; l < kBlockDim; ++l) x_[state_index(b, l)] += correction[l];
+    // Joseph form: P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ
+    Block i_kh = Block::Identity();
+    i_kh.template leftCols<kBlockMeasurements>() -= k;
+    p = i_kh * p * i_kh.transpose() + k * r.asDiagonal() * k.transpose();
+    p = 0.5 * (p + p.transpose()).eval();
+  }
+
   template <typename T>
   Vec<kStateDim, T> derivative(double t, const Vec<kStateDim, T>& x, const V& u) const {
     const Vec<kDim, T> q = x.template head<kDim>();
@@ -227,9 +278,9 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   Model model_;
   Params params_;
   double delta_;
-  Covariance q_;
+  Blocks q_;
   State x_ = State::Zero();
-  Covariance p_ = Covariance::Identity();
+  Blocks p_;
   Estimate<kDim> estimate_{};
   double t_ = 0.0;
   MeasurementScreen screen_;

@@ -4,7 +4,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "stobench/plants/mass_spring.h"
@@ -12,6 +14,8 @@
 #include "stobench/plants/pendulum.h"
 #include "stobench/plants/random.h"
 #include "stobench/plants/sampled_run.h"
+#include "stobench/plants/two_link_arm.h"
+#include "tests/support/allocation_counter.h"
 
 namespace stobench {
 namespace {
@@ -190,22 +194,24 @@ std::vector<Sample<N>> swinging_samples(int count, double delta) {
 }
 
 /// The filters contract (their error poles are inside the unit circle), so two that differ by
-/// rounding stay within a few hundred ulps of each other: the largest difference seen over these
-/// runs is 1.3e-14 relative to 1 + |x_i|, and 1e-13 leaves a margin of 7, far below the change a
+/// rounding stay within a few hundred ulps of each other: the largest differences seen over these
+/// runs are 1.3e-14 (analytic Jacobian against dual numbers) and 2.7e-14 (blocks against the full
+/// covariance) relative to 1 + |x_i|, and 1e-13 leaves a margin of 3.7, far below the change a
 /// wrong Jacobian entry or covariance block makes (it moves the gain, and the estimates, by many
 /// orders of magnitude more within the run).
 constexpr double kFilterRounding = 1e-13;
 
-/// Runs two filters on the same samples and compares their states (q, q̇, c) after every step,
-/// within rel (1 + |x_i|).
+/// Runs two filters (reset here, left at the end of the run) on the same samples and compares
+/// their states (q, q̇, c) after every step, within rel (1 + |x_i|).
 template <class A, class B>
-void expect_same_estimates(A a, B b, const std::vector<Sample<A::kDim>>& samples, double rel, const char* what) {
+void expect_same_estimates(A&& a, B&& b, const std::vector<Sample<std::remove_cvref_t<A>::kDim>>& samples, double rel,
+                           const char* what) {
   a.reset({});
   b.reset({});
   for (std::size_t k = 0; k < samples.size(); ++k) {
     a.step(samples[k]);
     b.step(samples[k]);
-    for (int i = 0; i < A::kStateDim; ++i) {
+    for (int i = 0; i < std::remove_cvref_t<A>::kStateDim; ++i) {
       static double worst = 0;
       worst = std::max(worst, std::abs(a.state()[i] - b.state()[i]) / (1.0 + std::abs(b.state()[i])));
       ASSERT_NEAR(a.state()[i], b.state()[i], rel * (1.0 + std::abs(b.state()[i])))
@@ -234,6 +240,136 @@ TEST(ExtendedKalmanFilter, AnalyticJacobianGivesTheDualNumbersEstimates) {
   expect_same_estimates(ExtendedKalmanFilter<PendulumModel, true>(model, augmented, delta),
                         ExtendedKalmanFilter<AccelerationOnly<PendulumModel>, true>({model}, augmented, delta), samples,
                         kFilterRounding, "ekf_friction");
+}
+
+/// n uncoupled joints, joint j a pendulum of its own (other mass, length, inertia, friction, so
+/// that one joint's entries mixed up with another's show): a decoupled model with an analytic
+/// Jacobian.
+template <int N>
+class UncoupledPendulums {
+ public:
+  static constexpr int kDim = N;
+  static constexpr bool kDecoupled = true;
+
+  template <typename T>
+  Vec<N, T> acceleration(double t, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {
+    Vec<N, T> a;
+    for (int j = 0; j < N; ++j)
+      a[j] = joint(j).acceleration(t, Vec<1, T>(q[j]), Vec<1, T>(qdot[j]), Vec<1, T>(u[j]))[0];
+    return a;
+  }
+  AccelerationJacobian<N> acceleration_jacobian(double t, const Vec<N>& q, const Vec<N>& qdot, const Vec<N>& u) const {
+    AccelerationJacobian<N> f;
+    for (int j = 0; j < N; ++j) {
+      const AccelerationJacobian<1> fj = joint(j).acceleration_jacobian(t, Vec<1>(q[j]), Vec<1>(qdot[j]), Vec<1>(u[j]));
+      f.acceleration[j] = fj.acceleration[0];
+      f.d_position[j] = fj.d_position[0];
+      f.d_velocity[j] = fj.d_velocity[0];
+    }
+    return f;
+  }
+
+ private:
+  static PendulumModel joint(int j) {
+    Pendulum p = Pendulum::paper().perturbed(1.0 + 0.3 * j);
+    p.joint_friction.viscous = 0.2 + 0.1 * j;
+    return PendulumModel(p, pendulum_with_smooth_coulomb().terms());
+  }
+};
+
+/// A decoupled model with acceleration() only: the EKF keeps one block per coordinate and
+/// differentiates on dual numbers.
+template <class Model>
+struct DecoupledAccelerationOnly : AccelerationOnly<Model> {
+  static constexpr bool kDecoupled = true;
+};
+
+/// Per-joint parameters that differ from joint to joint.
+template <int N>
+EkfParams<N> joint_params() {
+  EkfParams<N> p;
+  for (int j = 0; j < N; ++j) {
+    p.measurement_variance[j] = 1e-6 * (1 + j);
+    p.acceleration_density[j] = 1.0 + 0.5 * j;
+    p.initial_position_variance[j] = 1e-2 / (1 + j);
+    p.initial_velocity_variance[j] = 1.0 + j;
+    p.friction_walk_density[j] = 1e-2 * (1 + j);
+    p.initial_friction_variance[j] = 1.0 + 0.2 * j;
+  }
+  p.friction_sign_width = 0.05;
+  return p;
+}
+
+/// The full filter's covariance of a decoupled model is block diagonal (every entry between two
+/// coordinates exactly zero: the block form drops nothing), and its blocks are the block filter's
+/// to rel relative to the standard deviations, rel sqrt(P_ii P_kk).
+template <class Blocks, class Full>
+void expect_same_covariance(const Blocks& blocks, const Full& full, double rel) {
+  const auto p_blocks = blocks.covariance(), p_full = full.covariance();
+  for (int i = 0; i < Full::kStateDim; ++i) {
+    for (int k = 0; k < Full::kStateDim; ++k) {
+      const int n = Full::kDim;
+      if (i % n != k % n) {
+        ASSERT_EQ(p_full(i, k), 0.0) << "entry (" << i << ", " << k << ") couples two coordinates";
+      } else {
+        ASSERT_NEAR(p_blocks(i, k), p_full(i, k), rel * std::sqrt(p_full(i, i) * p_full(k, k)))
+            << "(" << i << ", " << k << ")";
+      }
+    }
+  }
+}
+
+template <bool kAugment>
+void expect_blocks_are_the_full_filter() {
+  constexpr int N = 3;
+  using Model = UncoupledPendulums<N>;
+  using Full = ExtendedKalmanFilter<AccelerationOnly<Model>, kAugment>;
+  using DualBlocks = ExtendedKalmanFilter<DecoupledAccelerationOnly<Model>, kAugment>;
+  using AnalyticBlocks = ExtendedKalmanFilter<Model, kAugment>;
+  static_assert(Full::kBlocks == 1 && DualBlocks::kBlocks == N && AnalyticBlocks::kBlocks == N);
+  const double delta = 1e-3;
+  const std::vector<Sample<N>> samples = swinging_samples<N>(3000, delta);
+  Full full({Model{}}, joint_params<N>(), delta);
+  DualBlocks dual_blocks({{Model{}}}, joint_params<N>(), delta);
+  AnalyticBlocks analytic_blocks(Model{}, joint_params<N>(), delta);
+  expect_same_estimates(dual_blocks, full, samples, kFilterRounding, "blocks (dual numbers) against full");
+  expect_same_covariance(dual_blocks, full, kFilterRounding);
+  expect_same_estimates(analytic_blocks, full, samples, kFilterRounding, "blocks (analytic) against full");
+  expect_same_covariance(analytic_blocks, full, kFilterRounding);
+}
+
+TEST(ExtendedKalmanFilter, BlockCovarianceOfADecoupledModelIsTheFullFilter) {
+  expect_blocks_are_the_full_filter<false>();
+  expect_blocks_are_the_full_filter<true>();
+}
+
+TEST(ExtendedKalmanFilter, BlockStepAllocatesNothing) {
+  using Filter = ExtendedKalmanFilter<UncoupledPendulums<3>, true>;
+  const std::vector<Sample<3>> samples = swinging_samples<3>(100, 1e-3);
+  Filter ekf(UncoupledPendulums<3>{}, joint_params<3>(), 1e-3);
+  ekf.reset({});
+  static_assert(noexcept(ekf.step(samples[0])));
+  EXPECT_EQ(testing::count_allocations([&] {
+              for (const Sample<3>& s : samples) ekf.step(s);
+            }),
+            0u);
+}
+
+TEST(ExtendedKalmanFilter, CoupledArmKeepsTheFullCovariance) {
+  // The two-link arm's inertia couples its joints: its filter keeps the full covariance, and
+  // after a few steps the entries between the joints are far from zero (a block form would
+  // drop them): the correlation of q̇1 with q2, exactly 0 in a block form, is above 1e-3.
+  using ArmModel = PlantNominalModel<TwoLinkArm>;
+  static_assert(!DecoupledModel<ArmModel>);
+  using Filter = ExtendedKalmanFilter<ArmModel>;
+  static_assert(Filter::kBlocks == 1);
+  const double delta = 1e-3;
+  Filter ekf(ArmModel(TwoLinkArm{}, {}), joint_params<2>(), delta);
+  ekf.reset({});
+  for (const Sample<2>& s : swinging_samples<2>(200, delta)) ekf.step(s);
+  const Mat<4> p = ekf.covariance();
+  const double correlation = p(2, 1) / std::sqrt(p(2, 2) * p(1, 1));
+  EXPECT_GT(std::abs(correlation), 1e-3) << "q̇1 and q2";
 }
 
 TEST(ExtendedKalmanFilter, RejectsAnExactCoulombSignInItsModel) {
