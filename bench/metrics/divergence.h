@@ -18,12 +18,18 @@ namespace stobench {
 
 inline constexpr double kDivergenceFactor = 1e6;
 
+/// kDivergenceFactor times the scale of the truth: the bound an estimate must stay within.
 template <int N>
-bool estimate_diverged(const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates) {
+double divergence_limit(const std::vector<Estimate<N>>& truth) {
   double scale = 1.0;
   for (const Estimate<N>& x : truth)
     scale = std::max({scale, 1.0 + x.q.cwiseAbs().maxCoeff(), 1.0 + x.qdot.cwiseAbs().maxCoeff()});
-  const double limit = kDivergenceFactor * scale;
+  return kDivergenceFactor * scale;
+}
+
+/// Whether the estimates left the limit, divergence_limit of their truth (computed once per truth).
+template <int N>
+bool estimate_diverged(double limit, const std::vector<Estimate<N>>& estimates) {
   // NaN fails the comparison, ±Inf exceeds the limit.
   return !std::all_of(estimates.begin(), estimates.end(), [limit](const Estimate<N>& x) {
     return (x.q.array().abs() <= limit).all() && (x.qdot.array().abs() <= limit).all();

@@ -11,7 +11,7 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/io/trace_csv.h"
-#include "bench/metrics/divergence.h"
+#include "bench/metrics/truth_reference.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
 #include "bench/study/recorded_run.h"
@@ -57,22 +57,21 @@ double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimat
 }
 
 /// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
-/// times (the metrics of every cell; diverged when the estimate left every scale); elapsed_ns is
-/// the time its steps took.
+/// times (the metrics of every cell; diverged when the estimate left every scale); reference is
+/// what the metrics take from the truth (shared by the estimators of a true-state cell);
+/// elapsed_ns is the time its steps took.
 template <int N>
-EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const std::vector<Sample<N>>& samples,
+EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const TruthReference& reference,
                                     const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
                                     double elapsed_ns, CellWorkspace& workspace) {
-  const std::size_t n = samples.size();
-  if (estimate_diverged(truth, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
-  std::vector<double>& t = workspace.t;
+  const std::size_t n = truth.size();
+  if (estimate_diverged(reference.divergence_limit, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
+  const std::vector<double>& t = reference.t;
   std::vector<double>& e1 = workspace.e1;
   std::vector<double>& e2 = workspace.e2;
-  t.resize(n);
   e1.resize(n);
   e2.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    t[k] = samples[k].t;
     e1[k] = (truth[k].q - estimates[k].q).cwiseAbs().maxCoeff();
     e2[k] = (truth[k].qdot - estimates[k].qdot).cwiseAbs().maxCoeff();
   }
@@ -126,14 +125,25 @@ template <int N>
 struct TypedBuffers {
   std::vector<Sample<N>> samples;
   std::vector<Estimate<N>> estimates;
+  TruthReference reference;
 };
 
-/// What every estimator of a cell is fed when the controller sees the true state.
+/// What every estimator of a cell is fed when the controller sees the true state, and what their
+/// metrics take from the truth, computed once for all of them.
 template <int N>
 struct TrueStateRun {
   const std::vector<Sample<N>>* samples;
   const std::vector<Estimate<N>>* truth;
+  const TruthReference* reference;
 };
+
+/// The TruthReference of a run's samples and truth, computed into `into`.
+template <int N>
+const TruthReference& truth_reference_of(const std::vector<Sample<N>>& samples, const std::vector<Estimate<N>>& truth,
+                                         TruthReference& into) {
+  compute_truth_reference<N>([&](std::size_t k) { return samples[k].t; }, truth, into);
+  return into;
+}
 
 /// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
 /// estimators' model only, not on the plant, so the plants of one model family
@@ -158,7 +168,7 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
           for (std::size_t k = begin; k < end; ++k) estimates[k] = e.step(samples[k]);
         }
         const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-        EstimatorOutcome out = evaluate_estimates<N>(spec, c, samples, *run.truth, estimates, ns, workspace);
+        EstimatorOutcome out = evaluate_estimates<N>(spec, c, *run.reference, *run.truth, estimates, ns, workspace);
         if (trace) add_trace_states<N>(*trace, spec.label + ":", "q_hat", "qdot_hat", estimates);
         out.rejected_measurements = e.rejected_measurements();
         out.implicit_fallbacks = implicit_fallbacks_of(e);
@@ -198,10 +208,12 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
         const Sample<N>& s = grid_run->samples[k];
         buffers.samples[k] = {s.t, sensor.measure(grid_run->sample_instants[k], grid_run->truth[k].q), s.u};
       }
-      shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth};
+      shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth,
+                               &truth_reference_of<N>(buffers.samples, grid_run->truth, buffers.reference)};
     } else {
       own_run = simulate_sampled(plant, controller, x0, sampling, stop);
-      shared = TrueStateRun<N>{&own_run->samples, &own_run->truth};
+      shared = TrueStateRun<N>{&own_run->samples, &own_run->truth,
+                               &truth_reference_of<N>(own_run->samples, own_run->truth, buffers.reference)};
     }
     if (trace) {
       add_trace_time<N>(*trace, *shared->samples);
@@ -224,7 +236,8 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
               SampledRun<N> run = simulate_with_estimate_feedback(plant, controller, x0, sampling, e, xhat0, stop);
               const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
               EstimatorOutcome out =
-                  evaluate_estimates<N>(spec, c, run.samples, run.truth, run.fed_back, ns, workspace);
+                  evaluate_estimates<N>(spec, c, truth_reference_of<N>(run.samples, run.truth, buffers.reference),
+                                        run.truth, run.fed_back, ns, workspace);
               if (trace) {  // each estimator closes its own loop, so each has its own truth
                 if (trace->names.empty()) add_trace_time<N>(*trace, run.samples);
                 add_trace_states<N>(*trace, spec.label + ":", "q", "qdot", run.truth);
@@ -342,7 +355,9 @@ RecordedEstimates run_recorded_typed(const CaseSpec& c, const EstimatorSpec& spe
       }
     }
     CellWorkspace workspace;
-    out.outcome = evaluate_estimates<N>(spec, c, samples, truth, estimates, elapsed_ns, workspace);
+    TruthReference reference;
+    out.outcome = evaluate_estimates<N>(spec, c, truth_reference_of<N>(samples, truth, reference), truth, estimates,
+                                        elapsed_ns, workspace);
   }
   return out;
 }

@@ -4,9 +4,9 @@
 //    depend on the cell's seed (controller fed the true state, no sampling jitter: the seed then
 //    drives only the sensor noise, which is applied to the shared truth per cell). Thread-safe:
 //    the first cell of a grid point simulates it, the others wait for it and read it.
-//  - CellWorkspace: one worker thread's buffers (samples, estimates, error signals), kept from
-//    cell to cell. Each is several megabytes for a long run, above glibc's mmap threshold, so a
-//    fresh vector per cell is a fresh mapping, page-faulted in and zeroed every time.
+//  - CellWorkspace: one worker thread's buffers (samples, estimates, what the metrics take from
+//    the truth, error signals), kept from cell to cell. Each is several megabytes for a long run, above glibc's mmap
+//    threshold, so a fresh vector per cell is a fresh mapping, page-faulted in and zeroed every time.
 // Neither changes a result: a cell computes the same numbers with or without them.
 
 #include <any>
@@ -70,7 +70,7 @@ class CellWorkspace {
     return *std::any_cast<T>(&typed_);
   }
 
-  std::vector<double> t, e1, e2;
+  std::vector<double> e1, e2;  ///< an estimator's error signals
 
  private:
   std::any typed_;  ///< per plant dimension N (a study has one plant type)
