@@ -12,6 +12,7 @@
 
 #include "stobench/estimators/parameter_checks.h"
 #include "stobench/estimators/types.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -35,8 +36,7 @@ struct FrictionJoint {
 
   template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
-    using std::sin;
-    return Vec<1, T>(T(gravity) * sin(q[0]) + T(offset));
+    return Vec<1, T>(T(gravity) * portable_sin(q[0]) + T(offset));
   }
 
   nlohmann::json describe() const {

@@ -9,6 +9,7 @@
 #include "stobench/estimators/parameter_checks.h"
 #include "stobench/estimators/types.h"
 #include "stobench/plants/coulomb_viscous_friction.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -35,8 +36,7 @@ struct Pendulum {
 
   template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
-    using std::sin;
-    return Vec<1, T>(T(0.5 * mass * gravity * length) * sin(q[0]));
+    return Vec<1, T>(T(0.5 * mass * gravity * length) * portable_sin(q[0]));
   }
 
   /// Mass, length, inertia and friction levels multiplied by factor (model mismatch); g is kept.

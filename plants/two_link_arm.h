@@ -15,6 +15,7 @@
 #include "stobench/estimators/parameter_checks.h"
 #include "stobench/estimators/types.h"
 #include "stobench/plants/coulomb_viscous_friction.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -50,8 +51,7 @@ struct BasicTwoLinkArm {
 
   template <typename T>
   Mat<2, T> mass_matrix(const Vec<2, T>& q) const {
-    using std::cos;
-    const T c2 = cos(q[1]);
+    const T c2 = portable_cos(q[1]);
     const T m22 = T(mass2 * center2 * center2 + inertia2);
     const T m12 = m22 + T(mass2 * length1 * center2) * c2;
     const T m11 = T(mass1 * center1 * center1 + mass2 * length1 * length1 + inertia1) + m22 +
@@ -64,8 +64,7 @@ struct BasicTwoLinkArm {
   /// C(q, q̇) from the Christoffel symbols of M (the form in which Ṁ − 2C is skew).
   template <typename T>
   Mat<2, T> coriolis_matrix(const Vec<2, T>& q, const Vec<2, T>& qdot) const {
-    using std::sin;
-    const T h = T(-mass2 * length1 * center2) * sin(q[1]);
+    const T h = T(-mass2 * length1 * center2) * portable_sin(q[1]);
     Mat<2, T> c;
     c << h * qdot[1], h * (qdot[0] + qdot[1]), -h * qdot[0], T(0);
     return c;
@@ -74,22 +73,20 @@ struct BasicTwoLinkArm {
   /// C(q, q̇) q̇ = [h (2 q̇1 q̇2 + q̇2²), −h q̇1²].
   template <typename T>
   Vec<2, T> coriolis_forces(const Vec<2, T>& q, const Vec<2, T>& qdot) const {
-    using std::sin;
-    const T h = T(-mass2 * length1 * center2) * sin(q[1]);
+    const T h = T(-mass2 * length1 * center2) * portable_sin(q[1]);
     return Vec<2, T>(h * (T(2) * qdot[0] * qdot[1] + qdot[1] * qdot[1]), -h * qdot[0] * qdot[0]);
   }
 
   template <typename T>
   Vec<2, T> gravity_forces(const Vec<2, T>& q) const {
-    using std::cos;
-    const T g12 = T(mass2 * center2 * gravity) * cos(q[0] + q[1]);
-    return Vec<2, T>(T((mass1 * center1 + mass2 * length1) * gravity) * cos(q[0]) + g12, g12);
+    const T g12 = T(mass2 * center2 * gravity) * portable_cos(q[0] + q[1]);
+    return Vec<2, T>(T((mass1 * center1 + mass2 * length1) * gravity) * portable_cos(q[0]) + g12, g12);
   }
 
   /// The potential energy whose gradient is G(q) (zero with both links horizontal).
   double potential_energy(const Vec<2>& q) const {
-    return (mass1 * center1 + mass2 * length1) * gravity * std::sin(q[0]) +
-           mass2 * center2 * gravity * std::sin(q[0] + q[1]);
+    return (mass1 * center1 + mass2 * length1) * gravity * portable_sin(q[0]) +
+           mass2 * center2 * gravity * portable_sin(q[0] + q[1]);
   }
 
   BasicTwoLinkArm perturbed(double factor) const {

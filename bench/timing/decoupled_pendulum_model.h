@@ -11,6 +11,7 @@
 
 #include "stobench/estimators/types.h"
 #include "stobench/plants/pendulum.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -25,12 +26,11 @@ class DecoupledPendulumModel {
 
   /// The order of operations is PlantNominalModel's (u − G, − viscous, then ÷ J), so the floors
   /// in bench/timing/step_floors.h reproduce it bit for bit. T is double, or a dual number for the EKF's
-  /// Jacobian (sin found by argument-dependent lookup).
+  /// Jacobian (plants/portable_trig.h: portable_sin on doubles, the dual number's own sin on it).
   template <typename T>
   Vec<N, T> acceleration(double /*t*/, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {
-    using std::sin;
     Vec<N, T> a;
-    for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * sin(q[j]) - viscous_ * qdot[j]) / inertia_;
+    for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * portable_sin(q[j]) - viscous_ * qdot[j]) / inertia_;
     return a;
   }
 

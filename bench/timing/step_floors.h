@@ -12,6 +12,7 @@
 
 #include "bench/timing/decoupled_pendulum_model.h"
 #include "stobench/estimators/types.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -50,7 +51,7 @@ class SuperTwistingFloorState {
  protected:
   /// f in two parts: the terms without q̇, u − (M g L/2) sin q, and then f itself, so that a
   /// step evaluating f at one q for several q̇ (the implicit iteration) computes sin q once.
-  double torque(double q, double u) const { return u - gravity_torque_ * std::sin(q); }
+  double torque(double q, double u) const { return u - gravity_torque_ * portable_sin(q); }
   double f_from_torque(double torque, double qdot) const { return (torque - viscous_ * qdot) / inertia_; }
   double f(double q, double qdot, double u) const {
     if constexpr (!kWithModel) return 0.0;

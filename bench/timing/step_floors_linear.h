@@ -12,6 +12,7 @@
 
 #include "bench/timing/decoupled_pendulum_model.h"
 #include "stobench/estimators/types.h"
+#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -24,7 +25,7 @@ struct PendulumFloorModel {
       : inertia(m.inertia()), gravity_torque(m.gravity_torque()), viscous(m.viscous()) {}
 
   double f(double q, double qdot, double u) const {
-    return (u - gravity_torque * std::sin(q) - viscous * qdot) / inertia;
+    return (u - gravity_torque * portable_sin(q) - viscous * qdot) / inertia;
   }
 };
 
