@@ -90,6 +90,44 @@ TEST(StudyRunner, NoisyRowsAreByteIdenticalOnOneAndTwoThreads) {
   fs::remove_all(two);
 }
 
+/// A short study on the two-link arm, noisy, with model-based observers: its truth and the
+/// observers' model evaluate the arm's mass matrix, Coriolis and gravity terms with
+/// plants/portable_trig.h, as the pendulum's gravity term in small_study does.
+nlohmann::json arm_study(const std::string& name) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "schema": "stobench/scenario/v1",
+    "plant": {"type": "two_link_arm"},
+    "initial_state": {"q": [0.3, -0.2], "qdot": [0.0, 0.0]},
+    "controller": {"type": "tracking", "law": "computed_torque", "kp": 100, "kd": 20, "amplitude": 0.5, "omega": 1},
+    "sampling": {"delta": 1e-3, "duration": 0.3},
+    "measurement": {"noise": {"kind": "gaussian", "std": 1e-5}},
+    "seeds": {"base": 3, "count": 3},
+    "estimators": [
+      {"name": "super_twisting", "params": {"rule": "default", "f_plus": 20, "acceleration_bound": 60,
+                                            "initial_position_spread": 0.3, "initial_velocity_spread": 1.0}},
+      {"name": "luenberger", "params": {"rule": "default", "f_plus": 20, "acceleration_bound": 60,
+                                        "initial_position_spread": 0.3, "initial_velocity_spread": 1.0}}],
+    "sweep": {"sampling.delta": [1e-3, 2e-3]}
+  })");
+  j["name"] = name;
+  return j;
+}
+
+TEST(StudyRunner, ArmRowsAreByteIdenticalOnOneAndTwoThreadsAndAcrossShards) {
+  const Scenario s = parse_scenario(arm_study("arm"), "inline");
+  const fs::path one = fresh_dir("arm_one"), two = fresh_dir("arm_two"), shard0 = fresh_dir("arm_shard0"),
+                 shard1 = fresh_dir("arm_shard1");
+  const StudyOutcome a = run(s, one, 1), b = run(s, two, 2);
+  ASSERT_FALSE(a.table_path.empty());
+  EXPECT_EQ(a.cells_run, 6);
+  EXPECT_EQ(rows_of(a.table_path), rows_of(b.table_path));
+  const StudyOutcome first = run(s, shard0, 1, {0, 2}), second = run(s, shard1, 1, {1, 2});
+  const std::string merged = (one / "merged.json").string();
+  merge_studies({first.study_dir, second.study_dir}, merged);
+  EXPECT_EQ(rows_of(merged), rows_of(a.table_path));
+  for (const fs::path& d : {one, two, shard0, shard1}) fs::remove_all(d);
+}
+
 TEST(ResultTable, RowsListTheCellsPerSeedValuesOfTheMainMetrics) {
   // The noisy study's replicates differ, so a value put under the wrong seed or row shows; bands at the
   // noise's scale, so the runs converge and have an error after convergence.
