@@ -5,8 +5,11 @@
 //   observe_log LOG.csv INERTIA VISCOUS GRAVITY OFFSET ALPHA LAMBDA DELTA
 // The model J q̈ = u − (g sin q + offset) − b q̇ is the nominal model stobench's bench builds for a
 // friction joint (the Coulomb part left to the observer's f+), in the same order of operations,
-// so the estimates agree with the bench's to the last bit.
+// so the estimates agree with the bench's to the last bit: its sine is the bench models' own
+// (a header of plants/, which needs nothing but the standard library), not the C library's, whose
+// last bit depends on the machine.
 #include <stobench/estimators/super_twisting_observer.h>
+#include <stobench/plants/portable_trig.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,9 +25,8 @@ struct JointModel {
   template <typename T>
   stobench::Vec<1, T> acceleration(double /*t*/, const stobench::Vec<1, T>& q, const stobench::Vec<1, T>& qdot,
                                    const stobench::Vec<1, T>& u) const {
-    using std::sin;
     T force = u[0];
-    force -= T(gravity) * sin(q[0]) + T(offset);
+    force -= T(gravity) * stobench::portable_sin(q[0]) + T(offset);
     force -= T(viscous) * qdot[0];
     return stobench::Vec<1, T>(force / T(inertia));
   }

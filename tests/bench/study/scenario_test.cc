@@ -9,6 +9,7 @@
 #include "bench/io/json_reader.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
+#include "tests/bench/study/minimal_scenario.h"
 #include "tests/bench/study/scenario_error.h"
 #include "tests/support/run_command.h"
 
@@ -18,16 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kBadScenarios = fs::path(STOBENCH_SOURCE_DIR) / "tests/data/bad_scenarios";
 
-nlohmann::json minimal_scenario() {
-  return nlohmann::json::parse(R"({
-    "schema": "stobench/scenario/v1", "name": "minimal",
-    "plant": {"type": "pendulum"},
-    "initial_state": {"q": [0.5], "qdot": [0.0]},
-    "controller": {"type": "twisting"},
-    "sampling": {"delta": 1e-4, "duration": 0.1},
-    "estimators": [{"name": "super_twisting", "params": {"alpha": 20, "lambda": 17}}]
-  })");
-}
+using testing::minimal_scenario;
 
 struct BadCase {
   const char* file;

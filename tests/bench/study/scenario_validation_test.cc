@@ -8,6 +8,7 @@
 
 #include "bench/io/json_document.h"
 #include "bench/study/scenario.h"
+#include "tests/bench/study/minimal_scenario.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -16,16 +17,12 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kSource = fs::path(STOBENCH_SOURCE_DIR);
 
-nlohmann::json minimal_scenario() {
-  return nlohmann::json::parse(R"({
-    "schema": "stobench/scenario/v1", "name": "minimal",
-    "plant": {"type": "pendulum"},
-    "initial_state": {"q": [0.5], "qdot": [0.0]},
-    "controller": {"type": "twisting"},
-    "sampling": {"delta": 1e-4, "duration": 0.1},
-    "estimators": [{"name": "super_twisting", "params": {"alpha": 20, "lambda": 17}},
-                   {"name": "super_twisting", "label": "second", "params": {"alpha": 20, "lambda": 17}}]
-  })");
+/// The minimal scenario with a second, labelled observer: each estimator is a section of its own.
+nlohmann::json two_observer_scenario() {
+  nlohmann::json j = testing::minimal_scenario();
+  j["estimators"].push_back(
+      {{"name", "super_twisting"}, {"label", "second"}, {"params", {{"alpha", 20}, {"lambda", 17}}}});
+  return j;
 }
 
 /// The messages that name path (as "<source>: <path>: ..." or "<source> (grid point G): <path>: ...").
@@ -44,12 +41,12 @@ std::string listing(const std::vector<std::string>& messages) {
 }
 
 TEST(ScenarioErrors, AValidScenarioHasNone) {
-  EXPECT_TRUE(scenario_errors(minimal_scenario(), "inline").empty())
-      << listing(scenario_errors(minimal_scenario(), "inline"));
+  EXPECT_TRUE(scenario_errors(two_observer_scenario(), "inline").empty())
+      << listing(scenario_errors(two_observer_scenario(), "inline"));
 }
 
 TEST(ScenarioErrors, ListTheFirstErrorOfEveryIndependentSectionOnce) {
-  nlohmann::json j = minimal_scenario();
+  nlohmann::json j = two_observer_scenario();
   j["descripton"] = "a typo at the top level";
   j["controller"] = {{"type", "twistting"}};
   j["measurement"] = {{"noise", {{"kind", "gaussian"}, {"std", -0.01}}}};
@@ -79,7 +76,7 @@ TEST(ScenarioErrors, ListTheFirstErrorOfEveryIndependentSectionOnce) {
 TEST(ScenarioErrors, WhatASectionWithAnErrorLeftUnreadIsNotCheckedAgain) {
   // An unknown plant: the controller and the estimators cannot be built for it, and are not reported.
   // A bad duration: the metrics' window is a time of the run, and is not checked against it.
-  nlohmann::json j = minimal_scenario();
+  nlohmann::json j = two_observer_scenario();
   j["plant"] = {{"type", "pendulumm"}};
   j["sampling"]["duration"] = -1;
   j["metrics"] = {{"window", {0.5, 2.0}}};
@@ -91,7 +88,7 @@ TEST(ScenarioErrors, WhatASectionWithAnErrorLeftUnreadIsNotCheckedAgain) {
 }
 
 TEST(ScenarioErrors, ListAnErrorOfTheBaseScenarioOnceAndOneOfASweptValueAtItsGridPoint) {
-  nlohmann::json j = minimal_scenario();
+  nlohmann::json j = two_observer_scenario();
   j["measurement"] = {{"noise", {{"kind", "gaussian"}, {"std", -0.01}}}};
   j["sweep"] = {{"sampling.delta", {1e-4, -1e-3, -2e-3}}};
   const std::vector<std::string> errors = scenario_errors(j, "inline");
