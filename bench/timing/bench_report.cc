@@ -148,7 +148,10 @@ PerformanceTarget evaluate_ratio(const RatioTarget& spec, const std::map<std::st
   const auto numerator = rows.find(spec.numerator);
   if (numerator == rows.end()) return missing(spec.numerator);
   const std::vector<std::string>& names = spec.denominators.empty() ? numerator->second->floor : spec.denominators;
-  if (names.empty()) return missing("a floor= label of " + spec.numerator);
+  if (names.empty()) {
+    return not_measured(spec.description, spec.limit, "", "`" + spec.numerator + "` has no floor= label in " + path,
+                        true);
+  }
   std::vector<const BenchmarkRow*> denominators;
   for (const std::string& name : names) {
     const auto it = rows.find(name);
@@ -168,7 +171,9 @@ PerformanceTarget evaluate_ratio(const RatioTarget& spec, const std::map<std::st
 
 /// The study's target: 15 s of wall time per 1000 seeds of the Monte Carlo scenario on 2 cores.
 constexpr double kStudySecondsPer1000Seeds = 15.0;
-constexpr const char* kStudyDescription = "Monte Carlo study (9 estimators × seeds, `--threads 2`), wall time";
+std::string study_description(int seeds) {
+  return "Monte Carlo study, 9 estimators × " + std::to_string(seeds) + " seeds, `--threads 2`, wall time";
+}
 
 struct StudyTiming {
   int seeds = 0;
@@ -355,16 +360,16 @@ std::vector<PerformanceTarget> evaluate_targets(const BenchReportInputs& inputs)
 
   if (inputs.study) {
     const StudyTiming s = read_study(*inputs.study, inputs.study_path);
-    PerformanceTarget t = measured(std::string(kStudyDescription) + ", " + std::to_string(s.seeds) + " seeds",
-                                   spread_of(s.wall_seconds), kStudySecondsPer1000Seeds * s.seeds / 1000.0, " s");
+    PerformanceTarget t = measured(study_description(s.seeds), spread_of(s.wall_seconds),
+                                   kStudySecondsPer1000Seeds * s.seeds / 1000.0, " s");
     for (std::size_t i = 0; i < s.wall_seconds.size(); ++i) {
       t.conditions += (i ? "; " : "") + number(s.wall_seconds[i]) + " s wall, " + number(s.cpu_seconds[i]) +
                       " s CPU, load average " + s.loads[i];
     }
     targets.push_back(t);
   } else {
-    targets.push_back(
-        not_measured(kStudyDescription, kStudySecondsPer1000Seeds, " s", "no study timing given (--study)", true));
+    targets.push_back(not_measured(study_description(1000), kStudySecondsPer1000Seeds, " s",
+                                   "no study timing given (--study)", true));
   }
 
   const std::string memory = "identification of a long log, growth of the peak memory per logged sample";
@@ -459,7 +464,11 @@ std::string render_benchmark_report(const BenchReportInputs& inputs, bool requir
     }
     out += "| " + r.name + " | " + std::to_string(r.n) + " | " + number(time.median) + " | " + range(time, number) +
            " | " + (r.floor.empty() ? "—" : joined(r.floor, " + ")) + " | " + number(floor_time.median) + " | " +
-           ratio_text(ratio.median) + " | " + range(ratio, ratio_text) + " |\n";
+           ratio_text(ratio.median) + " | " + range(ratio, ratio_text) +
+           // A floor is the same math with nothing left out: one slower than its row in every
+           // repetition is not a floor, and the ratio says nothing.
+           (ratio.count > 0 && ratio.max < 1.0 ? " (the floor is slower in every repetition: not a floor)" : "") +
+           " |\n";
   }
   out += "\n## Targets\n\n| target | median | range | runs | limit | met | measured with |\n";
   out += "|---|---:|---:|---:|---:|---|---|\n";

@@ -133,6 +133,18 @@ TEST(BenchReport, PairsEachRepetitionWithTheFloorsSameRepetition) {
   EXPECT_NE(markdown.find("load average [0.5,0.25,0.125]"), std::string::npos) << markdown;
 }
 
+TEST(BenchReport, MarksAFloorSlowerThanItsRowInEveryRepetition) {
+  // 9 against 10 and 19 against 20: ratios 0.9 and 0.95, below 1 in both repetitions.
+  nlohmann::json benchmarks = nlohmann::json::array();
+  add(benchmarks, "StepCost/sto_implicit_n6", {9.0, 19.0}, "StepCost/floor_sto_implicit_n6", 6);
+  add(benchmarks, "StepCost/floor_sto_implicit_n6", {10.0, 20.0}, "", 6);
+  const char* mark = "(the floor is slower in every repetition: not a floor)";
+  EXPECT_NE(render_benchmark_report(inputs_of(benchmarks)).find(mark), std::string::npos);
+  // One repetition at or above 1 (21 against 20) is not a slower floor.
+  benchmarks[1]["cpu_time"] = 21.0;
+  EXPECT_EQ(render_benchmark_report(inputs_of(benchmarks)).find(mark), std::string::npos);
+}
+
 TEST(BenchReport, PairsOnlyTheRepetitionsBothRowsHave) {
   BenchmarkRow a{"a", {}, 1, {{0, 10.0}, {1, 20.0}, {3, 40.0}}};
   BenchmarkRow b{"b", {}, 1, {{1, 10.0}, {2, 10.0}, {3, 10.0}}};
