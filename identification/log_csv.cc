@@ -16,11 +16,11 @@
 namespace stobench {
 namespace {
 
-enum class Quantity { kTime, kPosition, kVelocity, kInput };
+enum class Quantity { kTime, kPosition, kVelocity, kInput, kExtra };
 
 struct Column {
   Quantity quantity;
-  int joint;
+  int joint;     ///< for kExtra: the index in LogReadOptions::extra_columns
   double to_si;  ///< the unit's factor to SI
 };
 
@@ -71,6 +71,14 @@ std::optional<double> unit_factor(Quantity quantity, const std::string& unit) {
   const auto it = table.find(unit);
   if (it == table.end()) return std::nullopt;
   return it->second;
+}
+
+/// The SI factor of the unit of an extra column: whichever quantity's unit it is.
+std::optional<double> any_unit_factor(const std::string& unit) {
+  for (const Quantity quantity : {Quantity::kTime, Quantity::kPosition, Quantity::kVelocity, Quantity::kInput}) {
+    if (const auto factor = unit_factor(quantity, unit)) return factor;
+  }
+  return std::nullopt;
 }
 
 /// "q3" -> joint 3 of "q"; "q" -> joint -1 (the single-joint name); anything else: nothing.
@@ -137,6 +145,10 @@ void LogReadOptions::validate() const {
   }
   require(std::isfinite(max_step_ratio) && max_step_ratio > 1.0,
           "log.max_step_ratio must be > 1, got " + describe_value(max_step_ratio));
+  for (const std::string& name : extra_columns) {
+    require(!name.empty() && name.find('[') == std::string::npos && !parse_name(name),
+            "log.extra_columns: '" + name + "' must be a column name without its unit, other than t, q, u and qdot");
+  }
 }
 
 MotionLog parse_log_csv(const std::string& text, const std::string& source, const LogReadOptions& options) {
@@ -152,9 +164,15 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
 
   // The header: the first line that is neither blank nor a comment.
   std::vector<std::string> names;
+  std::string comment;
   while (std::getline(in, line)) {
     ++line_number;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    const std::string trimmed = trim(line);
+    if (!trimmed.empty() && trimmed[0] == '#') {
+      const std::string text = trimmed.substr(trimmed.size() > 1 && trimmed[1] == ' ' ? 2 : 1);
+      comment += (comment.empty() ? "" : "\n") + text;
+    }
+    if (trimmed.empty() || trimmed[0] == '#') continue;
     names = split_cells(line);
     break;
   }
@@ -173,7 +191,20 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
       name = trim(name.substr(0, bracket));
     }
     const auto parsed = parse_name(name);
-    if (!parsed) continue;  // not one of ours: ignored, as documented
+    if (!parsed) {
+      const auto extra = std::find(options.extra_columns.begin(), options.extra_columns.end(), name);
+      if (extra == options.extra_columns.end()) continue;  // not one of ours: ignored, as documented
+      const auto factor = unit.empty() ? std::optional<double>(1.0) : any_unit_factor(unit);
+      if (!factor) error.cell(header_line, c + 1, names[c], "unknown unit '" + unit + "'");
+      const int e = static_cast<int>(extra - options.extra_columns.begin());
+      const std::pair key{Quantity::kExtra, e};
+      if (index.count(key))
+        error.cell(header_line, c + 1, names[c],
+                   "duplicate column (also column " + std::to_string(index[key] + 1) + ")");
+      index[key] = static_cast<int>(c);
+      columns[c] = Column{Quantity::kExtra, e, *factor};
+      continue;
+    }
     const auto [quantity, joint] = *parsed;
     double factor = 1.0;
     if (!unit.empty()) {
@@ -200,7 +231,7 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
   };
   const bool has_velocity = index.count({Quantity::kVelocity, 0}) > 0;
   for (const auto& [key, c] : index) {
-    if (key.first != Quantity::kTime && key.second >= joints) {
+    if (key.first != Quantity::kTime && key.first != Quantity::kExtra && key.second >= joints) {
       error.cell(header_line, c + 1, names[c],
                  "joint " + std::to_string(key.second) + " has no position column " + joint_name("q", key.second) +
                      " (joints must be numbered from 0)");
@@ -221,6 +252,10 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
               std::to_string(joints) + " joints");
 
   MotionLog log;
+  log.comment = comment;
+  for (const auto& [key, c] : index) {
+    if (key.first == Quantity::kExtra) log.extra[options.extra_columns[static_cast<std::size_t>(key.second)]];
+  }
   log.q.assign(joints, {});
   log.u.assign(joints, {});
   if (has_velocity) log.qdot.assign(joints, {});
@@ -271,6 +306,9 @@ MotionLog parse_log_csv(const std::string& text, const std::string& source, cons
           break;
         case Quantity::kInput:
           log.u[col.joint].push_back(value * col.to_si * scale(options.input_scale, col.joint));
+          break;
+        case Quantity::kExtra:
+          log.extra[options.extra_columns[static_cast<std::size_t>(col.joint)]].push_back(value * col.to_si);
           break;
       }
     }

@@ -9,12 +9,14 @@
 // N|Nm|N m|mNm. Per-joint sign or scale conventions (an encoder counting the other way) come from
 // LogReadOptions. A name without a unit is read in SI (s, rad or m, N m or N). The input u_k of a
 // row is the force held over [t_k, t_{k+1}) (a zero-order hold, as a sampled controller applies
-// it). A UTF-8 byte-order mark before the header is skipped. Every malformed input throws
-// LogFormatError naming the line and column: a file that is not text, a last line without its
-// end-of-line (a file cut while written), a missing column, a non-numeric or non-finite cell, a
-// row of the wrong length, a duplicate row, time that does not increase, a gap in time. Numbers
-// are never guessed.
+// it). Further named columns (LogReadOptions::extra_columns, e.g. a closed loop's reference "qg [m]")
+// are read when the log has them, in SI by their unit. The '#' lines before the header are the
+// log's comment (MotionLog::comment). A UTF-8 byte-order mark before the header is skipped. Every malformed input
+// throws LogFormatError naming the line and column: a file that is not text, a last line without its end-of-line (a
+// file cut while written), a missing column, a non-numeric or non-finite cell, a row of the wrong length, a duplicate
+// row, time that does not increase, a gap in time. Numbers are never guessed.
 
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +34,8 @@ struct LogReadOptions {
   std::vector<double> input_scale;     ///< per joint, multiplies u; empty: 1
   /// A time step longer than this many median steps is a gap (a lost sample or a pause).
   double max_step_ratio = 1.5;
+  /// Further columns to read, by name without the unit (not t, q.., u.., qdot..); each may be absent.
+  std::vector<std::string> extra_columns{};
 
   void validate() const;
 };
@@ -43,6 +47,10 @@ struct MotionLog {
   std::vector<std::vector<double>> u;
   std::vector<std::vector<double>> qdot;  ///< empty when the log has no velocity
   double step = 0.0;                      ///< the median sampling step [s]
+  /// The extra_columns the log has, by name, in SI (the unit's factor, as for q or u).
+  std::map<std::string, std::vector<double>> extra{};
+  /// The '#' lines before the header, without the '#' and one space after it, joined by newlines.
+  std::string comment{};
 
   int joints() const { return static_cast<int>(q.size()); }
   long samples() const { return static_cast<long>(t.size()); }

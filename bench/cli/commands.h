@@ -38,6 +38,9 @@ void add_identify_commands(CLI::App& app);
 /// estimate: estimators run on a recorded log, with traces and metrics against a reference velocity.
 void add_estimate_commands(CLI::App& app);
 
+/// replay: a logged closed loop simulated again from its reference with identified parameters.
+void add_replay_commands(CLI::App& app);
+
 /// stick-slip: one run of the stick-slip rig (plants/stick_slip_rig.h), for its figure.
 void add_plant_commands(CLI::App& app);
 

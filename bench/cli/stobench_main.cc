@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   stobench::add_discretization_commands(app);
   stobench::add_identify_commands(app);
   stobench::add_estimate_commands(app);
+  stobench::add_replay_commands(app);
   stobench::add_plant_commands(app);
   stobench::add_tune_commands(app);
   stobench::add_bench_report_commands(app);

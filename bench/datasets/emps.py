@@ -10,9 +10,10 @@ format of docs/identification.md:
   DATA_EMPS_PULSES.mat  -> DATA_EMPS_PULSES.csv   (the cross-validation run, with force pulses)
 
 with the columns t [s], q [m] (qm, the encoder's raw, quantized position), u [N] (the motor force
-gtau * vir), and, kept for reference and ignored by the log reader, qg [m] (the loop's reference
-position) and, in the PULSES run, pulses [N] (the external force on the cart). The gains gtau, kp,
-kv and the source file's SHA-256 go in the log's leading comment, as JSON.
+gtau * vir), and, read by `stobench replay` only (other commands ignore them), qg [m] (the loop's reference
+position) and, in the PULSES run, pulses [N] (the benchmark's pulses_N; the logged vir holds them as
+volts, docs/identification.md). The gains gtau, kp, kv, the saturation of vir and the source file's
+SHA-256 go in the log's leading comment, as JSON (`stobench replay` reads them).
 
 The files are checked against the benchmark's published SHA-256 sums; a file that differs is
 refused. Where they are: --data-dir, else $STOBENCH_EMPS_DIR, else ../shared/data/emps beside the
@@ -37,6 +38,8 @@ CITATION = ("A. Janot, M. Gautier, M. Brunot, Data Set and Reference Models of E
 WHERE_TO_GET = ("download the EMPS benchmark (DATA_EMPS.mat, DATA_EMPS_PULSES.mat) from nonlinearbenchmark.org "
                 "and pass its folder with --data-dir or STOBENCH_EMPS_DIR")
 REPOSITORY = Path(__file__).resolve().parents[2]
+# The drive's saturation |vir| <= 10 V: the benchmark's description states it, its files do not hold it.
+VIR_LIMIT_V = 10.0
 
 
 class EmpsError(Exception):
@@ -95,7 +98,8 @@ def log_csv(data, source):
     """The log's text: a JSON comment (source, checksum, gains, citation), the header, the rows."""
     u = data["gtau"] * data["vir"]  # the motor force [N]
     header = {"kind": "emps_log", "source": Path(source).name, "sha256": data["sha256"], "citation": CITATION,
-              "u": "gtau * vir", "gtau_N_per_V": data["gtau"], "kp_per_s": data["kp"], "kv_V_s_per_m": data["kv"]}
+              "u": "gtau * vir", "gtau_N_per_V": data["gtau"], "kp_per_s": data["kp"], "kv_V_s_per_m": data["kv"],
+              "vir_limit_V": VIR_LIMIT_V}
     columns = [("t [s]", data["t"]), ("q [m]", data["qm"]), ("u [N]", u), ("qg [m]", data["qg"])]
     if "pulses_N" in data:
         columns.append(("pulses [N]", data["pulses_N"]))

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 namespace stobench {
 namespace {
@@ -120,6 +121,22 @@ TEST(LogCsv, RejectsAScaleForTheWrongNumberOfJoints) {
   EXPECT_THROW(
       parse_log_csv("t,q,u\n0,0,0\n1,1,1\n2,2,2\n", "one_joint", {.position_scale = {1.0, 1.0}, .input_scale = {}}),
       std::invalid_argument);
+}
+
+TEST(LogCsv, ExtraColumnsAreReadInSIAndTheLeadingCommentIsKept) {
+  LogReadOptions options;
+  options.extra_columns = {"qg", "pulses", "absent"};
+  const std::string text =
+      "# {\"kp\": 1,\n#  \"kv\": 2}\nt, qg [mm], q, u, pulses, other\n0, 1, 0, 0, 5, 9\n0.1, 2, 0, 0, 0, 9\n"
+      "# a comment among the rows is not the leading comment\n0.2, 3, 0, 0, 5, 9\n";
+  const MotionLog log = parse_log_csv(text, "x.csv", options);
+  EXPECT_EQ(log.comment, "{\"kp\": 1,\n \"kv\": 2}");
+  ASSERT_EQ(log.extra.size(), 2u);  // "absent" is not in the log; "other" was not asked for
+  EXPECT_EQ(log.extra.at("qg"), (std::vector<double>{1e-3, 2e-3, 3e-3}));
+  EXPECT_EQ(log.extra.at("pulses"), (std::vector<double>{5.0, 0.0, 5.0}));
+  EXPECT_TRUE(parse_log_csv(text, "x.csv").extra.empty());
+  options.extra_columns = {"q"};
+  EXPECT_THROW(parse_log_csv(text, "x.csv", options), std::invalid_argument);  // one of the log's own columns
 }
 
 }  // namespace
