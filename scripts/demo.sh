@@ -2,7 +2,7 @@
 # The main job on built-in defaults: installs what is missing, builds, and regenerates results/:
 # the paper's example (Fig. 2, Fig. 3) with every estimator, Theorem 2's accuracy orders, the
 # discretization study, a stick-slip run, a friction identification from a generated log, the
-# EMPS benchmark's reference fit (when its files are on the machine), gains tuned by optimization,
+# EMPS benchmark's reference fit, observers and closed-loop replay (when its files are on the machine), gains tuned by optimization,
 # and the built-in studies of bench/scenarios/.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -63,6 +63,16 @@ if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); i
     cp "$build_dir/emps/estimate_$run/summary.md" "results/emps/observers_$run.md"
   done
   "$python" bench/plots/plot_estimates.py "$build_dir/emps/estimate_DATA_EMPS/summary.json" results/emps/observers 2.9 3.5
+  # The closed loop simulated again from its recorded reference (stobench replay), with the benchmark's
+  # published estimates and with the project's fit: the relative errors of position and velocity, and a
+  # figure; the traces hold the data and stay in build/.
+  for run in DATA_EMPS DATA_EMPS_PULSES; do
+    (cd "$build_dir/emps" && "$stobench" replay "$run.csv" --parameters published=95.1089,203.5034,20.3935,-3.1648 \
+      --identification id.json=id --out "replay_$run")
+    cp "$build_dir/emps/replay_$run/summary.json" "results/emps/closed_loop_$run.json"
+  done
+  "$python" bench/plots/plot_closed_loop.py "$build_dir/emps/replay_DATA_EMPS/summary.json" results/emps/closed_loop \
+    2.5 6.5
 else
   echo "EMPS skipped: its files are not here; download them from nonlinearbenchmark.org and set STOBENCH_EMPS_DIR (README)"
 fi

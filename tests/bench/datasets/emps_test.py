@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """bench/datasets/emps.py on the EMPS benchmark's own files: the checksums, an altered file refused,
 the logs it writes, read back here and by stobench's own log reader, the reference fit, and the
-observers on the encoder (stobench estimate) giving the published table.
+observers on the encoder (stobench estimate) giving the published table, and the closed loop replayed
+(stobench replay) within the paper's relative errors.
 
 Usage: emps_test.py STOBENCH_BINARY   (the data from $STOBENCH_EMPS_DIR or ../shared/data/emps;
 exit 77, which ctest reports as skipped, with a line saying so when they are not there)
@@ -20,6 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "bench" / "datasets
 import emps  # noqa: E402
 
 SAMPLES = 24841  # 24.84 s at 1 kHz (the benchmark's description)
+# Janot, Gautier and Brunot (2019): the IDIM-LS estimates of M, Fv, Fc and the offset on DATA_EMPS.
+PUBLISHED_ESTIMATES = (95.1089, 203.5034, 20.3935, -3.1648)
 
 
 def read_log(path):
@@ -144,6 +147,40 @@ class Emps(unittest.TestCase):
                                        msg=f"{mine['label']}.{key}")
         # The traces hold the benchmark's data: none is published.
         self.assertEqual(sorted(p.name for p in (root / "results" / "emps").glob("*.csv")), [])
+
+    def test_the_closed_loop_replay_reproduces_the_measured_motion(self):
+        # The benchmark's drive around the identified joint, driven by the recorded qg (stobench replay), with
+        # the published reference estimates and with the project's fit (results/emps/id.json).
+        root = Path(__file__).resolve().parents[3]
+        published = ",".join(str(v) for v in PUBLISHED_ESTIMATES)
+        # Janot, Gautier and Brunot (2019) simulate the loop with their estimates to 0.014 % in position and
+        # 0.23 % in velocity on DATA_EMPS: a replay must do at least as well. The cross-test run has no
+        # published figure; its bound is those times 1.5, the ratio of the reference pipeline's force errors
+        # on the two runs (5.95 % / 4.03 %, results/emps/idim.json): a model is that much worse on it.
+        bounds = {"DATA_EMPS": (0.014e-2, 0.23e-2), "DATA_EMPS_PULSES": (1.5 * 0.014e-2, 1.5 * 0.23e-2)}
+        with tempfile.TemporaryDirectory() as tmp:
+            emps.convert(self.folder, tmp)
+            for name, (position_bound, velocity_bound) in bounds.items():
+                run = subprocess.run([self.binary, "replay", f"{name}.csv", "--parameters", f"published={published}",
+                                      "--identification", f"{root / 'results' / 'emps' / 'id.json'}=id",
+                                      "--out", name], capture_output=True, text=True, cwd=tmp)
+                self.assertEqual(run.returncode, 0, run.stderr)
+                ours = json.loads((Path(tmp) / name / "summary.json").read_text())
+                # The drive's equations from the logged positions give the logged force: within 0.5 % on
+                # DATA_EMPS (0.24 % measured: the drive's own position differs from the log's by about an
+                # encoder step; without the two-tap filter 3.3 %, kv 1 % off 1.0 %). In the cross-test run
+                # the logged vir exceeds the drive's output by 5.07 V while a pulse of "5" is on: 3 % with
+                # 5 V added (without the pulses, more than 200 %).
+                self.assertLess(ours["drive_against_log"]["relative_error"], 0.005 if name == "DATA_EMPS" else 0.05)
+                for r in ours["runs"]:
+                    self.assertLess(r["position_relative_error"], position_bound, f"{name} {r['label']}")
+                    self.assertLess(r["velocity_relative_error"], velocity_bound, f"{name} {r['label']}")
+                # The published file is this run's.
+                theirs = json.loads((root / "results" / "emps" / f"closed_loop_{name}.json").read_text())
+                self.assertEqual([r["parameters"] for r in ours["runs"]], [r["parameters"] for r in theirs["runs"]])
+                for mine, pub in zip(ours["runs"], theirs["runs"]):
+                    for key in ("position_relative_error", "velocity_relative_error", "force_relative_error"):
+                        self.assertAlmostEqual(mine[key], pub[key], delta=1e-9 * pub[key], msg=f"{name} {key}")
 
     def test_stobench_reads_the_log(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -39,6 +39,7 @@ OVERLAP_PX = 0.5
 ROOT = Path(sys.argv[1]).resolve() if len(sys.argv) == 2 else sys.exit(__doc__)
 sys.path.insert(0, str(ROOT / "bench" / "plots"))
 import figure_style  # noqa: E402
+import plot_closed_loop  # noqa: E402
 import plot_estimates  # noqa: E402
 import plot_figures  # noqa: E402
 import plot_identification  # noqa: E402
@@ -198,6 +199,23 @@ def synthetic_estimates(work):
     return path
 
 
+def synthetic_replay(work):
+    """A summary of `stobench replay` with two models' traces (the published one's traces hold the EMPS data):
+    a sine position, each model's simulation off by a small sine of its own."""
+    runs = [{"label": label, "trace": f"{label}_trace.csv", "position_relative_error": 1e-4 * (i + 1),
+             "velocity_relative_error": 2e-3 * (i + 1)} for i, label in enumerate(["published", "id"])]
+    for i, run in enumerate(runs):
+        rows = ["t,q,q_sim,qdot_reference,qdot_sim,u,u_sim"]
+        for k in range(1000):
+            t = k * 1e-3
+            q, v, e = 0.1 * math.sin(2 * math.pi * t), 0.2 * math.pi * math.cos(2 * math.pi * t), 1e-6 * (i + 1)
+            rows.append(f"{t},{q},{q + e * math.sin(6 * t)},{v},{v + 100 * e * math.cos(6 * t)},0,0")
+        (work / run["trace"]).write_text("\n".join(rows) + "\n")
+    path = work / "summary.json"
+    path.write_text(json.dumps({"runs": runs}))
+    return path
+
+
 def synthetic_trace(table, directory, exact=False):
     """A trace of TABLE's study (bench/io/trace_csv.h's columns) in DIRECTORY: a sine velocity, and
     estimator i's error decaying from 1 at rate 10 (i + 1) to a floor of 1e-4 (i + 1); with EXACT, every
@@ -237,6 +255,8 @@ def main():
         (work / "estimates").mkdir()
         plot_estimates.plot_estimates(synthetic_estimates(work / "estimates"), work / "estimates" / "observers",
                                       0.0, 0.999)
+        (work / "replay").mkdir()
+        plot_closed_loop.plot_closed_loop(synthetic_replay(work / "replay"), work / "replay" / "closed_loop", 0.0, 0.999)
         plot_tuned_gains.main(["plot_tuned_gains.py", str(work / "tuned_gains" / "table.json"),
                                str(work / "tuned_gains")])
         tables = {p.parent.name: json.loads(p.read_text()) for p in sorted((results / "studies").glob("*/table.json"))}
