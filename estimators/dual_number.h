@@ -106,12 +106,6 @@ struct Dual {
   friend bool isnan(const Dual& x) { return std::isnan(x.a) || x.v.hasNaN(); }
 };
 
-/// Whether T is a dual number (the EKF's Jacobian pass) or a plain scalar.
-template <typename T>
-inline constexpr bool kIsDual = false;
-template <int N>
-inline constexpr bool kIsDual<Dual<N>> = true;
-
 }  // namespace stobench
 
 namespace Eigen {

@@ -76,22 +76,4 @@ concept DecoupledModel = NominalModel<M> && requires {
   requires M::kDecoupled;
 };
 
-/// f of a decoupled model at one point with its partial derivatives ∂f_j/∂q_j and ∂f_j/∂q̇_j
-/// (the diagonals of ∂f/∂q and ∂f/∂q̇; every other entry is zero).
-template <int N>
-struct AccelerationJacobian {
-  Vec<N> acceleration;
-  Vec<N> d_position;
-  Vec<N> d_velocity;
-};
-
-/// A decoupled model with an analytic Jacobian: acceleration_jacobian(t, q, q̇, u) returns f and
-/// its partial derivatives (f equal to acceleration(t, q, q̇, u) to rounding), so the EKF needs no automatic
-/// differentiation of the model. Optional: without it the EKF differentiates acceleration() on
-/// dual numbers.
-template <class M>
-concept AnalyticJacobianModel = DecoupledModel<M> && requires(const M m, double t, const Vec<M::kDim>& v) {
-  { m.acceleration_jacobian(t, v, v, v) } -> std::same_as<AccelerationJacobian<M::kDim>>;
-};
-
 }  // namespace stobench

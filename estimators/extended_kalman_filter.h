@@ -9,20 +9,15 @@
 // Process model: one classical RK4 step of length δ with u held (zero-order hold),
 //   x_{k+1} = φ(x_k, u_k),   F_k = ∂φ/∂x (x_k, u_k)
 // with F_k from forward-mode automatic differentiation (dual numbers, dual_number.h) through the
-// same RK4 and the same scalar-templated model and friction law. A model with an analytic
-// Jacobian (AnalyticJacobianModel, estimator.h) gives ∂f/∂q and ∂f/∂q̇ at each RK4 stage, and the
-// dual numbers carry them through the RK4 by the chain rule; any other model is evaluated on the
-// dual numbers. The Coulomb term of a model that contains it must use a smoothed sign
-// (NominalTerms::dry_friction_sign), or its derivative would vanish almost everywhere.
-// Covariance: for a decoupled model (DecoupledModel, estimator.h: f_j depends on coordinate j
-// only) with diagonal P_0, Q and R, F_k and so P_k stay block diagonal, one 2 × 2 (3 × 3 with c)
-// block per coordinate, and the filter keeps n blocks: n independent filters, O(n) per step; any
-// other model keeps the full 2n × 2n (3n × 3n) covariance, O(n³).
-// Process noise: white acceleration of density q_v on each q̇ (the continuous white-noise
-// acceleration model, Bar-Shalom, Li and Kirubarajan, "Estimation with Applications to Tracking
-// and Navigation", §6.2.2: Q_j = q_v [[δ³/3, δ²/2], [δ²/2, δ]]) and q_c δ on each c.
-// Measurement y = q + v, v ~ N(0, R), R = diag(r).
-// Covariance update in Joseph form (Bucy and Joseph 1968; Simon eq. (5.19)),
+// same RK4 and the same scalar-templated model and friction law. The Coulomb term of a model that
+// contains it must use a smoothed sign (NominalTerms::dry_friction_sign), or its derivative would
+// vanish almost everywhere. Covariance: for a decoupled model (DecoupledModel, estimator.h: f_j
+// depends on coordinate j only) with diagonal P_0, Q and R, F_k and so P_k stay block diagonal, one
+// 2 × 2 (3 × 3 with c) block per coordinate, and the filter keeps n blocks: n independent filters,
+// O(n) per step; any other model keeps the full 2n × 2n (3n × 3n) covariance, O(n³). Process noise:
+// white acceleration of density q_v on each q̇ (Bar-Shalom, Li and Kirubarajan, "Estimation with
+// Applications to Tracking and Navigation", §6.2.2: Q_j = q_v [[δ³/3, δ²/2], [δ²/2, δ]]) and q_c δ
+// on each c. Measurement y = q + v, v ~ N(0, R), R = diag(r). Joseph form (Bucy and Joseph 1968; Simon (5.19)),
 //   P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ,
 // which stays symmetric positive semi-definite for any gain, then symmetrized against rounding.
 // Prediction: P⁻_{k+1} = F_k P⁺_k F_kᵀ + Q.
@@ -74,11 +69,6 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   using Blocks = std::array<Block, kBlocks>;
 
   using Params = EkfParams<kDim>;
-
-  static_assert(
-      DecoupledModel<Model> || !requires(const Model m, const V& v) { m.acceleration_jacobian(0.0, v, v, v); },
-      "ExtendedKalmanFilter: acceleration_jacobian() gives the diagonal partial derivatives of a decoupled "
-      "model; declare static constexpr bool kDecoupled = true in the model, or remove acceleration_jacobian()");
 
   ExtendedKalmanFilter(Model model, Params params, double delta)
       : model_(std::move(model)), params_(std::move(params)), delta_(delta) {
@@ -236,7 +226,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   Vec<kStateDim, T> derivative(double t, const Vec<kStateDim, T>& x, const V& u) const {
     const Vec<kDim, T> q = x.template head<kDim>();
     const Vec<kDim, T> qdot = x.template segment<kDim>(kDim);
-    Vec<kDim, T> acceleration = model_acceleration<T>(t, q, qdot, u);
+    Vec<kDim, T> acceleration = model_.acceleration(t, q, qdot, u.template cast<T>().eval());
     if constexpr (kAugmentFriction) {
       const SignFunction smooth = SignFunction::tanh(params_.friction_sign_width);
       for (int j = 0; j < kDim; ++j) acceleration[j] -= x[2 * kDim + j] * smooth(qdot[j]);
@@ -246,28 +236,6 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     dx.template segment<kDim>(kDim) = acceleration;
     if constexpr (kAugmentFriction) dx.template tail<kDim>().setConstant(T(0));
     return dx;
-  }
-
-  /// f(t, q, q̇, u) on T. On dual numbers, a model with an analytic Jacobian gives the
-  /// derivatives by the chain rule, f_j' = ∂f_j/∂q_j q_j' + ∂f_j/∂q̇_j q̇_j'; any other model is
-  /// evaluated on the dual numbers.
-  template <typename T>
-  Vec<kDim, T> model_acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot, const V& u) const {
-    if constexpr (kIsDual<T> && AnalyticJacobianModel<Model>) {
-      V q_value, qdot_value;
-      for (int j = 0; j < kDim; ++j) {
-        q_value[j] = q[j].a;
-        qdot_value[j] = qdot[j].a;
-      }
-      const AccelerationJacobian<kDim> f = model_.acceleration_jacobian(t, q_value, qdot_value, u);
-      Vec<kDim, T> acceleration;
-      for (int j = 0; j < kDim; ++j) {
-        acceleration[j] = T(f.acceleration[j], f.d_position[j] * q[j].v + f.d_velocity[j] * qdot[j].v);
-      }
-      return acceleration;
-    } else {
-      return model_.acceleration(t, q, qdot, u.template cast<T>().eval());
-    }
   }
 
   void publish() {

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "stobench/estimators/dual_number.h"
 #include "stobench/estimators/estimator.h"
 #include "stobench/estimators/parameter_checks.h"
 #include "stobench/estimators/sign.h"
@@ -40,7 +39,6 @@ class PlantNominalModel {
   static constexpr int kDim = Plant::kDim;
   /// A model of one coordinate is decoupled (DecoupledModel, estimators/estimator.h).
   static constexpr bool kDecoupled = kDim == 1;
-  using V = Vec<kDim>;
 
   PlantNominalModel(Plant plant, NominalTerms terms) : plant_(std::move(plant)), terms_(terms) {}
 
@@ -56,37 +54,6 @@ class PlantNominalModel {
         generalized_force[j] -= friction_of(plant_, j).dry_force(qdot[j], terms_.dry_friction_sign);
     }
     return solve_inertia<kDim, T>(mass_matrix(plant_, q), generalized_force);
-  }
-
-  /// f and its partial derivatives (AnalyticJacobianModel, estimators/estimator.h) for a plant of
-  /// one coordinate with a constant inertia M and no Coriolis term:
-  ///   ∂f/∂q = −G'(q) / M,   ∂f/∂q̇ = −(viscous'(q̇) + dry'(q̇)) / M,
-  /// each term's derivative taken on a one-direction dual number, so G's sin and cos (the
-  /// pendulum's) are of one argument, evaluated once. f is acceleration()'s to rounding (a dual
-  /// number divides by multiplying with the reciprocal).
-  AccelerationJacobian<1> acceleration_jacobian(double t, const V& q, const V& qdot,
-                                                const V& u) const requires SingleJointPlant<Plant> {
-    using D = Dual<1>;
-    const D v(qdot[0], 0);
-    double force = u[0];
-    if constexpr (DrivenPlant<Plant>) force += drive_forces_of(plant_, t)[0];
-    D gravity(0.0), friction(0.0);
-    if (terms_.gravity) {
-      gravity = plant_.gravity_forces(Vec<1, D>(D(q[0], 0)))[0];
-      force -= gravity.a;
-    }
-    if (terms_.viscous_friction) {
-      const D viscous = friction_of(plant_, 0).viscous_force(v);
-      force -= viscous.a;
-      friction += viscous;
-    }
-    if (terms_.dry_friction) {
-      const D dry = friction_of(plant_, 0).dry_force(v, terms_.dry_friction_sign);
-      force -= dry.a;
-      friction += dry;
-    }
-    const double inertia = plant_.*Plant::kInertia;
-    return {V(force / inertia), V(-gravity.v[0] / inertia), V(-friction.v[0] / inertia)};
   }
 
   const Plant& plant() const { return plant_; }

@@ -6,7 +6,6 @@
 // (PlantNominalModel<Pendulum> with gravity and viscous friction computes the same f for n = 1).
 // Written directly as a NominalModel: a diagonal inertia needs no Cholesky solve.
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "stobench/estimators/estimator.h"
@@ -34,20 +33,6 @@ class DecoupledPendulumModel {
     Vec<N, T> a;
     for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * portable_sin(q[j]) - viscous_ * qdot[j]) / inertia_;
     return a;
-  }
-
-  /// f and its analytic partial derivatives (estimators/estimator.h, AnalyticJacobianModel):
-  ///   ∂f_j/∂q_j = −(M g L / (2J)) cos q_j,   ∂f_j/∂q̇_j = −Vs/J,
-  /// with sin and cos of the same q_j (one sincos); f is acceleration()'s, bit for bit.
-  AccelerationJacobian<N> acceleration_jacobian(double /*t*/, const V& q, const V& qdot, const V& u) const {
-    AccelerationJacobian<N> f;
-    for (int j = 0; j < N; ++j) {
-      const double sin_q = std::sin(q[j]), cos_q = std::cos(q[j]);
-      f.acceleration[j] = (u[j] - gravity_torque_ * sin_q - viscous_ * qdot[j]) / inertia_;
-      f.d_position[j] = -(gravity_torque_ * cos_q) / inertia_;
-      f.d_velocity[j] = -viscous_ / inertia_;
-    }
-    return f;
   }
 
   double inertia() const { return inertia_; }

@@ -194,9 +194,9 @@ std::vector<Sample<N>> swinging_samples(int count, double delta) {
 }
 
 /// The filters contract (their error poles are inside the unit circle), so two that differ by
-/// rounding stay within a few hundred ulps of each other: the largest differences seen over these
-/// runs are 1.3e-14 (analytic Jacobian against dual numbers) and 2.7e-14 (blocks against the full
-/// covariance) relative to 1 + |x_i|, and 1e-13 leaves a margin of 3.7, far below the change a
+/// rounding stay within a few hundred ulps of each other: the largest difference seen over these
+/// runs is 2.7e-14 (blocks against the full covariance) relative to 1 + |x_i|, and 1e-13 leaves a
+/// margin of 3.7, far below the change a
 /// wrong Jacobian entry or covariance block makes (it moves the gain, and the estimates, by many
 /// orders of magnitude more within the run).
 constexpr double kFilterRounding = 1e-13;
@@ -212,39 +212,14 @@ void expect_same_estimates(A&& a, B&& b, const std::vector<Sample<std::remove_cv
     a.step(samples[k]);
     b.step(samples[k]);
     for (int i = 0; i < std::remove_cvref_t<A>::kStateDim; ++i) {
-      static double worst = 0;
-      worst = std::max(worst, std::abs(a.state()[i] - b.state()[i]) / (1.0 + std::abs(b.state()[i])));
       ASSERT_NEAR(a.state()[i], b.state()[i], rel * (1.0 + std::abs(b.state()[i])))
           << what << ": step " << k << ", state entry " << i;
     }
   }
 }
 
-TEST(ExtendedKalmanFilter, AnalyticJacobianGivesTheDualNumbersEstimates) {
-  // The pendulum model's acceleration_jacobian against the dual numbers through acceleration(),
-  // within the filter: the same F to a few ulps at every step (tests/plants/autodiff_models_test.cc
-  // checks the partial derivatives themselves over a grid), so the same estimates to rounding.
-  static_assert(AnalyticJacobianModel<PendulumModel>);
-  static_assert(!AnalyticJacobianModel<AccelerationOnly<PendulumModel>>);
-  const double delta = 1e-3;
-  const std::vector<Sample<1>> samples = swinging_samples<1>(3000, delta);
-  const PendulumModel model = pendulum_with_smooth_coulomb();
-  const EkfParams<1> p = params(1e-6, 1.0, 1e-2, 1.0);
-  expect_same_estimates(ExtendedKalmanFilter<PendulumModel>(model, p, delta),
-                        ExtendedKalmanFilter<AccelerationOnly<PendulumModel>>({model}, p, delta), samples,
-                        kFilterRounding, "ekf");
-  EkfParams<1> augmented = p;
-  augmented.friction_walk_density = Vec<1>(1e-2);
-  augmented.initial_friction_variance = Vec<1>(1.0);
-  augmented.friction_sign_width = 0.05;
-  expect_same_estimates(ExtendedKalmanFilter<PendulumModel, true>(model, augmented, delta),
-                        ExtendedKalmanFilter<AccelerationOnly<PendulumModel>, true>({model}, augmented, delta), samples,
-                        kFilterRounding, "ekf_friction");
-}
-
 /// n uncoupled joints, joint j a pendulum of its own (other mass, length, inertia, friction, so
-/// that one joint's entries mixed up with another's show): a decoupled model with an analytic
-/// Jacobian.
+/// that one joint's entries mixed up with another's show): a decoupled model.
 template <int N>
 class UncoupledPendulums {
  public:
@@ -258,16 +233,6 @@ class UncoupledPendulums {
       a[j] = joint(j).acceleration(t, Vec<1, T>(q[j]), Vec<1, T>(qdot[j]), Vec<1, T>(u[j]))[0];
     return a;
   }
-  AccelerationJacobian<N> acceleration_jacobian(double t, const Vec<N>& q, const Vec<N>& qdot, const Vec<N>& u) const {
-    AccelerationJacobian<N> f;
-    for (int j = 0; j < N; ++j) {
-      const AccelerationJacobian<1> fj = joint(j).acceleration_jacobian(t, Vec<1>(q[j]), Vec<1>(qdot[j]), Vec<1>(u[j]));
-      f.acceleration[j] = fj.acceleration[0];
-      f.d_position[j] = fj.d_position[0];
-      f.d_velocity[j] = fj.d_velocity[0];
-    }
-    return f;
-  }
 
  private:
   static PendulumModel joint(int j) {
@@ -275,13 +240,6 @@ class UncoupledPendulums {
     p.joint_friction.viscous = 0.2 + 0.1 * j;
     return PendulumModel(p, pendulum_with_smooth_coulomb().terms());
   }
-};
-
-/// A decoupled model with acceleration() only: the EKF keeps one block per coordinate and
-/// differentiates on dual numbers.
-template <class Model>
-struct DecoupledAccelerationOnly : AccelerationOnly<Model> {
-  static constexpr bool kDecoupled = true;
 };
 
 /// Per-joint parameters that differ from joint to joint.
@@ -324,18 +282,14 @@ void expect_blocks_are_the_full_filter() {
   constexpr int N = 3;
   using Model = UncoupledPendulums<N>;
   using Full = ExtendedKalmanFilter<AccelerationOnly<Model>, kAugment>;
-  using DualBlocks = ExtendedKalmanFilter<DecoupledAccelerationOnly<Model>, kAugment>;
-  using AnalyticBlocks = ExtendedKalmanFilter<Model, kAugment>;
-  static_assert(Full::kBlocks == 1 && DualBlocks::kBlocks == N && AnalyticBlocks::kBlocks == N);
+  using Blocks = ExtendedKalmanFilter<Model, kAugment>;
+  static_assert(Full::kBlocks == 1 && Blocks::kBlocks == N);
   const double delta = 1e-3;
   const std::vector<Sample<N>> samples = swinging_samples<N>(3000, delta);
   Full full({Model{}}, joint_params<N>(), delta);
-  DualBlocks dual_blocks({{Model{}}}, joint_params<N>(), delta);
-  AnalyticBlocks analytic_blocks(Model{}, joint_params<N>(), delta);
-  expect_same_estimates(dual_blocks, full, samples, kFilterRounding, "blocks (dual numbers) against full");
-  expect_same_covariance(dual_blocks, full, kFilterRounding);
-  expect_same_estimates(analytic_blocks, full, samples, kFilterRounding, "blocks (analytic) against full");
-  expect_same_covariance(analytic_blocks, full, kFilterRounding);
+  Blocks blocks(Model{}, joint_params<N>(), delta);
+  expect_same_estimates(blocks, full, samples, kFilterRounding, "blocks against full");
+  expect_same_covariance(blocks, full, kFilterRounding);
 }
 
 TEST(ExtendedKalmanFilter, BlockCovarianceOfADecoupledModelIsTheFullFilter) {

@@ -9,6 +9,7 @@
 #include "bench/experiments/paper_example.h"
 #include "bench/timing/benchmark_inputs.h"
 #include "bench/timing/step_cost_estimators.h"
+#include "stobench/estimators/dual_number.h"
 #include "stobench/estimators/super_twisting_observer.h"
 #include "stobench/estimators/tuning_rules.h"
 
@@ -128,11 +129,11 @@ TEST(StepFloors, LevantFloorIsTheDifferentiatorBitForBit) {
 }
 
 // The decoupled model at n = 1 is the paper's observer model (PlantNominalModel<Pendulum> with
-// gravity and viscous friction), so the floors are the floors of the paper's observer too; its
-// analytic Jacobian is the paper model's (itself checked against dual numbers in
-// tests/plants/autodiff_models_test.cc), bit for bit: the same products, −(M g L/2) cos q / J and
-// −Vs / J.
+// gravity and viscous friction), so the floors are the floors of the paper's observer too: the
+// same f bit for bit, and on the EKF's dual numbers the same partial derivatives bit for bit (the
+// paper model's are checked against their closed forms in tests/plants/autodiff_models_test.cc).
 TEST(StepFloors, DecoupledModelIsThePaperModelAtOneCoordinate) {
+  using D = Dual<2>;
   const PaperObserver paper = make_paper_observer(PaperExampleConfig{});
   const DecoupledPendulumModel<1> decoupled;
   const nlohmann::json model = estimator_params(paper)["model"];
@@ -142,11 +143,11 @@ TEST(StepFloors, DecoupledModelIsThePaperModelAtOneCoordinate) {
       for (double u : {-3.0, 1.0}) {
         EXPECT_EQ(decoupled.acceleration(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u))[0],
                   nominal.acceleration(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u))[0]);
-        const AccelerationJacobian<1> analytic = decoupled.acceleration_jacobian(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u));
-        const AccelerationJacobian<1> expected = nominal.acceleration_jacobian(0.0, Vec<1>(q), Vec<1>(v), Vec<1>(u));
-        EXPECT_EQ(analytic.acceleration[0], expected.acceleration[0]) << "q = " << q << ", v = " << v;
-        EXPECT_EQ(analytic.d_position[0], expected.d_position[0]) << "q = " << q;
-        EXPECT_EQ(analytic.d_velocity[0], expected.d_velocity[0]);
+        const Vec<1, D> qd(D(q, 0)), vd(D(v, 1)), ud{D(u)};
+        const D dual = decoupled.acceleration(0.0, qd, vd, ud)[0], expected = nominal.acceleration(0.0, qd, vd, ud)[0];
+        EXPECT_EQ(dual.a, expected.a) << "q = " << q << ", v = " << v;
+        EXPECT_EQ(dual.v[0], expected.v[0]) << "q = " << q;
+        EXPECT_EQ(dual.v[1], expected.v[1]);
       }
     }
   }
