@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "stobench/estimators/parameter_checks.h"
+#include "stobench/estimators/portable_trig.h"
 #include "stobench/estimators/types.h"
 #include "stobench/plants/coulomb_viscous_friction.h"
-#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "stobench/estimators/estimator.h"
+#include "stobench/estimators/portable_trig.h"
 #include "stobench/estimators/types.h"
 #include "stobench/plants/pendulum.h"
-#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 
@@ -27,7 +27,7 @@ class DecoupledPendulumModel {
 
   /// The order of operations is PlantNominalModel's (u − G, − viscous, then ÷ J), so the floors
   /// in bench/timing/step_floors.h reproduce it bit for bit. T is double, or a dual number for the EKF's
-  /// Jacobian (plants/portable_trig.h: portable_sin on doubles, the dual number's own sin on it).
+  /// Jacobian (estimators/portable_trig.h: portable_sin on doubles, the dual number's own sin on it).
   template <typename T>
   Vec<N, T> acceleration(double /*t*/, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {
     Vec<N, T> a;

@@ -11,8 +11,8 @@
 #include <cmath>
 
 #include "bench/timing/decoupled_pendulum_model.h"
+#include "stobench/estimators/portable_trig.h"
 #include "stobench/estimators/types.h"
-#include "stobench/plants/portable_trig.h"
 
 namespace stobench {
 

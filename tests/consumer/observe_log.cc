@@ -6,10 +6,10 @@
 // The model J q̈ = u − (g sin q + offset) − b q̇ is the nominal model stobench's bench builds for a
 // friction joint (the Coulomb part left to the observer's f+), in the same order of operations,
 // so the estimates agree with the bench's to the last bit: its sine is the bench models' own
-// (a header of plants/, which needs nothing but the standard library), not the C library's, whose
+// (estimators/portable_trig.h, which needs nothing but the standard library), not the C library's, whose
 // last bit depends on the machine.
+#include <stobench/estimators/portable_trig.h>
 #include <stobench/estimators/super_twisting_observer.h>
-#include <stobench/plants/portable_trig.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

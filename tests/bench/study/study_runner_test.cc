@@ -92,7 +92,7 @@ TEST(StudyRunner, NoisyRowsAreByteIdenticalOnOneAndTwoThreads) {
 
 /// A short study on the two-link arm, noisy, with model-based observers: its truth and the
 /// observers' model evaluate the arm's mass matrix, Coriolis and gravity terms with
-/// plants/portable_trig.h, as the pendulum's gravity term in small_study does.
+/// estimators/portable_trig.h, as the pendulum's gravity term in small_study does.
 nlohmann::json arm_study(const std::string& name) {
   nlohmann::json j = nlohmann::json::parse(R"({
     "schema": "stobench/scenario/v1",

@@ -18,7 +18,7 @@
 // of x choose the kernel and the sign by bit masks.
 //
 // Error bound: within 1 ulp of the exact value for |x| ≤ kPortableTrigExactRange = 1.6e6 rad
-// (measured ≤ 0.79 ulp against long double on dense grids, tests/plants/portable_trig_test.cc;
+// (measured ≤ 0.79 ulp against long double on dense grids, tests/estimators/portable_trig_test.cc;
 // glibc's is within 1 ulp too). The bench's models use angles of a few turns. Outside that range the
 // reduction is no longer exact: the result stays in [−1, 1] and deterministic, with an absolute
 // error up to about |x| 2^-52 (the rounding of k π/2); NaN and ±∞ give NaN, sin(±0) = ±0.
@@ -47,7 +47,7 @@ struct Reduced {
   std::uint64_t quadrant;
 };
 
-inline Reduced reduce(double x) {
+[[gnu::always_inline]] inline Reduced reduce(double x) {
   const double shifted = x * kTwoOverPi + kRoundShift;
   const double k = shifted - kRoundShift;
   const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(shifted);  // k in the low mantissa bits
@@ -65,7 +65,7 @@ inline Reduced reduce(double x) {
 }
 
 /// sin(x + y), |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm's __kernel_sin).
-inline double kernel_sin(double x, double y) {
+[[gnu::always_inline]] inline double kernel_sin(double x, double y) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03, S3 = -1.98412698298579493134e-04,
                    S4 = 2.75573137070700676789e-06, S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
   const double z = x * x, v = z * x;
@@ -74,7 +74,7 @@ inline double kernel_sin(double x, double y) {
 }
 
 /// cos(x + y), |x| ≤ π/4, |y| ≤ ulp(x)/2 (FreeBSD's __kernel_cos).
-inline double kernel_cos(double x, double y) {
+[[gnu::always_inline]] inline double kernel_cos(double x, double y) {
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03, C3 = 2.48015872894767294178e-05,
                    C4 = -2.75573143513906633035e-07, C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const double z = x * x, w = z * z;
@@ -84,35 +84,40 @@ inline double kernel_cos(double x, double y) {
 }
 
 /// a where the low bit of bit is 1, b where it is 0 (a mask, not a branch).
-inline double select(std::uint64_t bit, double a, double b) {
+[[gnu::always_inline]] inline double select(std::uint64_t bit, double a, double b) {
   const std::uint64_t mask = std::uint64_t{0} - (bit & 1);
   return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) | (std::bit_cast<std::uint64_t>(b) & ~mask));
 }
 
 /// v with its sign flipped when the low bit of bit is 1.
-inline double flip_sign_if(std::uint64_t bit, double v) {
+[[gnu::always_inline]] inline double flip_sign_if(std::uint64_t bit, double v) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) ^ ((bit & 1) << 63));
 }
 
-inline std::uint64_t sign_bit(double x) { return std::bit_cast<std::uint64_t>(x) >> 63; }
+[[gnu::always_inline]] inline std::uint64_t sign_bit(double x) { return std::bit_cast<std::uint64_t>(x) >> 63; }
 
 }  // namespace portable_trig_detail
 
-inline double portable_sin(double x) {
+/// sin x and cos x of one argument: one reduction, both kernels.
+struct SinCos {
+  double sin, cos;
+};
+
+/// Always inlined, as is everything it calls: a loop over coordinates vectorizes only with the
+/// whole function in its body (g++ keeps it out of line otherwise), and sin and cos of one
+/// argument then share the reduction.
+[[gnu::always_inline]] inline SinCos portable_sincos(double x) {
   using namespace portable_trig_detail;
   const Reduced r = reduce(std::fabs(x));
-  // sin(k π/2 + r) = sin r, cos r, −sin r, −cos r for k mod 4 = 0..3; sin is odd.
-  const double v = select(r.quadrant, kernel_cos(r.hi, r.lo), kernel_sin(r.hi, r.lo));
-  return flip_sign_if((r.quadrant >> 1) ^ sign_bit(x), v);
+  const double s = kernel_sin(r.hi, r.lo), c = kernel_cos(r.hi, r.lo);
+  // sin(k π/2 + r) = sin r, cos r, −sin r, −cos r and cos(k π/2 + r) = cos r, −sin r, −cos r,
+  // sin r for k mod 4 = 0..3; sin is odd, cos even.
+  return {flip_sign_if((r.quadrant >> 1) ^ sign_bit(x), select(r.quadrant, c, s)),
+          flip_sign_if((r.quadrant + 1) >> 1, select(r.quadrant, s, c))};
 }
 
-inline double portable_cos(double x) {
-  using namespace portable_trig_detail;
-  const Reduced r = reduce(std::fabs(x));
-  // cos(k π/2 + r) = cos r, −sin r, −cos r, sin r for k mod 4 = 0..3; cos is even.
-  const double v = select(r.quadrant, kernel_sin(r.hi, r.lo), kernel_cos(r.hi, r.lo));
-  return flip_sign_if((r.quadrant + 1) >> 1, v);
-}
+[[gnu::always_inline]] inline double portable_sin(double x) { return portable_sincos(x).sin; }
+[[gnu::always_inline]] inline double portable_cos(double x) { return portable_sincos(x).cos; }
 
 /// For a model's templates, which run on doubles and on dual numbers (the EKF's Jacobian, Ceres'
 /// Jets in the fits): portable_sin and portable_cos on a double, the type's own sin and cos (found

@@ -1,7 +1,7 @@
-// plants/portable_trig.h against long double's sinl and cosl (64-bit significand: 11 bits more
+// estimators/portable_trig.h against long double's sinl and cosl (64-bit significand: 11 bits more
 // than a double, so the reference's own error is about 2^-11 ulp of the double result).
 
-#include "stobench/plants/portable_trig.h"
+#include "stobench/estimators/portable_trig.h"
 
 #include <gtest/gtest.h>
 
