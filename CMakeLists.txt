@@ -23,6 +23,8 @@ option(STOBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(STOBENCH_FUZZ "Also build the libFuzzer targets in tests/fuzz (needs clang; implies STOBENCH_SANITIZE)" OFF)
 option(STOBENCH_PCH "Precompile the heavy third-party headers once for every target" ON)
 option(STOBENCH_CCACHE "Compile through ccache when it is installed" ON)
+option(STOBENCH_UNITY "Compile each of our targets' sources as one translation unit (CMake's unity build)"
+       ${PROJECT_IS_TOP_LEVEL})
 
 if(STOBENCH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(STOBENCH_CCACHE_PROGRAM ccache)
@@ -59,6 +61,14 @@ target_compile_options(stobench_options INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${STOBENCH_WERROR}>:-Werror>
                        -ffp-contract=off)
 target_include_directories(stobench_options INTERFACE ${PROJECT_SOURCE_DIR})
+# Our executables link with lld where it is installed (Debian lld; scripts/install_deps.sh installs
+# it): a test binary under the sanitizers links in 1.0 s of CPU with it and 3.1 s with GNU ld, and
+# the suite is some fifty binaries. The linker changes no number the binaries compute.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld STOBENCH_HAVE_LLD)
+if(STOBENCH_HAVE_LLD)
+  target_link_options(stobench_options INTERFACE -fuse-ld=lld)
+endif()
 
 # The library's headers are included as "stobench/estimators/...", "stobench/plants/...", the
 # paths they are installed under: the build tree gets the same include root, as links to the
@@ -114,6 +124,15 @@ function(stobench_use_pch)
     endforeach()
   endif()
 endfunction()
+
+# Each target's sources compiled as one translation unit: every unit of the bench spends most of its
+# compile on the same inline code of the headers (nlohmann-json, CLI11, Eigen, the estimators),
+# emitted and optimized again in each. The command line's eleven files under the sanitizers: 243 s
+# of CPU as eleven units, 68 s as one. Only our own targets: a consumer's are created outside.
+if(STOBENCH_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
+endif()
 
 include(GNUInstallDirs)
 add_subdirectory(estimators)

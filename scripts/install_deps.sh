@@ -8,7 +8,7 @@ STOBENCH_DEBIAN_PACKAGES=(
   libeigen3-dev libceres-dev libbenchmark-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-scipy python3-jsonschema
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format lld
   slurm-wlm munge
 )
 

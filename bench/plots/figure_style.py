@@ -13,7 +13,9 @@ name, and for the super-twisting observer its discretization; labels of one kind
 (rule gains, paper gains, tuned gains) share the colour and marker and differ in line style, the
 first filled, the others open.
 """
+import csv
 import math
+import sys
 
 import matplotlib
 import matplotlib.ticker
@@ -66,6 +68,16 @@ DISCRETIZATION_KIND = {
     "semi_implicit": "super_twisting_semi_implicit",
     "implicit": "super_twisting_implicit",
 }
+
+
+def read_trace_window(path, t0, t1, program):
+    """The columns of a columnar trace CSV over t0 <= t <= t1; exits naming program and path when
+    the window holds no sample."""
+    with open(path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if t0 <= float(r["t"]) <= t1]
+    if not rows:
+        sys.exit(f"{program}: {path} has no sample in [{t0}, {t1}] s")
+    return {name: [float(r[name]) for r in rows] for name in rows[0]}
 
 
 def estimator_kind(spec):

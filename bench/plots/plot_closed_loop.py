@@ -7,7 +7,6 @@ Usage: plot_closed_loop.py SUMMARY.json OUT_STEM T0 T1
 SUMMARY.json is the summary `replay` writes, its traces beside it; the measured velocity is the
 zero-phase reference the summary names.
 """
-import csv
 import json
 import sys
 from pathlib import Path
@@ -17,20 +16,12 @@ import figure_style as style
 LINES = ("--", ":", "-.")
 
 
-def read_trace(path, t0, t1):
-    with open(path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if t0 <= float(r["t"]) <= t1]
-    if not rows:
-        sys.exit(f"plot_closed_loop: {path} has no sample in [{t0}, {t1}] s")
-    return {name: [float(r[name]) for r in rows] for name in rows[0]}
-
-
 def plot_closed_loop(summary_path, out_stem, t0, t1):
     summary_path = Path(summary_path)
     summary = json.loads(summary_path.read_text())
     fig, (ax_q, ax_v, ax_e) = style.figure(style.PAGE, 5.4, nrows=3, sharex=True)
     for i, run in enumerate(summary["runs"]):
-        trace = read_trace(summary_path.with_name(run["trace"]), t0, t1)
+        trace = style.read_trace_window(summary_path.with_name(run["trace"]), t0, t1, "plot_closed_loop")
         if i == 0:
             ax_q.plot(trace["t"], [1e3 * q for q in trace["q"]], color=style.REFERENCE_COLOUR, lw=2.5,
                       label="measured")

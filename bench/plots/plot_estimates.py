@@ -11,20 +11,11 @@ velocity: a log's qdot column or --reference zero_phase). The friction estimate 
 model's inertia; with the model of an identification (J and the viscous term known, the offset a
 known force), what it leaves out is the Coulomb force Fc sign(q̇), drawn at the reference velocity.
 """
-import csv
 import json
 import sys
 from pathlib import Path
 
 import figure_style as style
-
-
-def read_trace(path, t0, t1):
-    with open(path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if t0 <= float(r["t"]) <= t1]
-    if not rows:
-        sys.exit(f"plot_estimates: {path} has no sample in [{t0}, {t1}] s")
-    return {name: [float(r[name]) for r in rows] for name in rows[0]}
 
 
 def plot_estimates(summary_path, out_stem, t0, t1, unit="m"):
@@ -38,7 +29,7 @@ def plot_estimates(summary_path, out_stem, t0, t1, unit="m"):
     fig, (ax_v, ax_f) = style.figure(style.PAGE, 4.6, nrows=2, sharex=True)
     reference = None
     for e in summary["estimators"]:
-        trace = read_trace(summary_path.with_name(e["trace"]), t0, t1)
+        trace = style.read_trace_window(summary_path.with_name(e["trace"]), t0, t1, "plot_estimates")
         if reference is None:
             reference = trace
             ax_v.plot(trace["t"], trace["qdot_reference"], color=style.REFERENCE_COLOUR, lw=2.5,

@@ -16,12 +16,13 @@
 #include "stobench/plants/nominal_model.h"
 #include "stobench/plants/pendulum.h"
 #include "stobench/plants/stribeck_friction.h"
+#include "tests/identification/identification_test_logs.h"
 
 namespace stobench {
 namespace {
 
-// The logs: 1 ms sampling, a multisine of 1 N m RMS from 0.25 to 1.5 Hz (identification/log_generator.h).
-const MultisineInput<1> kInput = schroeder_multisine<1>(1.0, 0.25, 6);
+using testing::kIdentificationInput;
+using testing::stribeck_joint;
 
 SamplingOptions sampling(double duration) { return {.delta = 1e-3, .duration = duration, .truth = {}}; }
 
@@ -33,20 +34,11 @@ IdentificationOptions pendulum_options() {
   return o;
 }
 
-/// A joint with Stribeck friction whose Stribeck velocity (0.2 rad/s) is well inside the
-/// logged velocities (max ~1.4 rad/s).
-FrictionJoint<StribeckFriction> stribeck_joint() {
-  return {.inertia = 0.5,
-          .gravity = 0.0,
-          .offset = 0.0,
-          .joint_friction = {.coulomb = 0.25, .static_friction = 0.4, .stribeck_velocity = 0.2, .viscous = 0.2}};
-}
-
 double relative_error(double estimate, double truth) { return std::abs(estimate - truth) / std::abs(truth); }
 
 TEST(NoiseFreeLog, CoulombViscousPendulumIsRecoveredTo1e6) {
   const Pendulum truth = Pendulum::paper();
-  const GeneratedLog g = generate_log(truth, kInput, sampling(10.0), {});
+  const GeneratedLog g = generate_log(truth, kIdentificationInput, sampling(10.0), {});
   const JointIdentification id = identify(g.log, pendulum_options()).joints[0];
   // On sliding segments the fitted model is the simulated one; what is left is the RK4 error of
   // one step per millisecond against the truth's 1e-5 s steps, ~(ω δ)^4 with ω ~ 5 /s: ~1e-9.
@@ -61,7 +53,7 @@ TEST(NoiseFreeLog, CoulombViscousPendulumIsRecoveredTo1e6) {
 
 TEST(NoiseFreeLog, StribeckJointIsRecoveredTo1e6) {
   const FrictionJoint<StribeckFriction> truth = stribeck_joint();
-  const GeneratedLog g = generate_log(truth, kInput, sampling(10.0), {});
+  const GeneratedLog g = generate_log(truth, kIdentificationInput, sampling(10.0), {});
   IdentificationOptions o;
   o.model = FrictionModel::kStribeck;
   o.inertia = 1.0;
@@ -82,14 +74,15 @@ TEST(IndependentSegments, RecoverTheTruthAndStopTheDriftOfALawThatMissesTheJoint
   o.loss = RobustLoss::kNone;
   o.link_segments = false;
   const Pendulum truth = Pendulum::paper();
-  const JointIdentification exact = identify(generate_log(truth, kInput, sampling(3.0), {}).log, o).joints[0];
+  const JointIdentification exact =
+      identify(generate_log(truth, kIdentificationInput, sampling(3.0), {}).log, o).joints[0];
   EXPECT_LT(relative_error(exact.parameter("coulomb").value, truth.joint_friction.coulomb), 1e-6);
   EXPECT_LT(relative_error(exact.parameter("viscous").value, truth.joint_friction.viscous), 1e-6);
   EXPECT_LT(relative_error(exact.parameter("inertia").value, truth.inertia), 1e-6);
   // A Stribeck joint fitted as Coulomb–viscous: the linked segments are one free simulation, whose
   // drift from the missed dip builds up along it; independent segments start again from the log
   // every 100 samples, so their position residual is far smaller (measured: about 6 times).
-  const GeneratedLog g = generate_log(stribeck_joint(), kInput, sampling(3.0), {});
+  const GeneratedLog g = generate_log(stribeck_joint(), kIdentificationInput, sampling(3.0), {});
   IdentificationOptions cv;
   cv.inertia = 1.0;
   cv.loss = RobustLoss::kNone;
@@ -101,7 +94,7 @@ TEST(IndependentSegments, RecoverTheTruthAndStopTheDriftOfALawThatMissesTheJoint
 
 TEST(NoisyLogs, TrueValuesLieWithinTwoStandardErrorsInAbout95PercentOfSeeds) {
   const Pendulum truth = Pendulum::paper();
-  const GeneratedLog clean = generate_log(truth, kInput, sampling(4.0), {});
+  const GeneratedLog clean = generate_log(truth, kIdentificationInput, sampling(4.0), {});
   const char* names[] = {"coulomb", "viscous", "inertia", "gravity"};
   const double values[] = {truth.joint_friction.coulomb, truth.joint_friction.viscous, truth.inertia,
                            0.5 * truth.mass * truth.gravity * truth.length};
@@ -146,7 +139,7 @@ double worst_relative_error(const JointIdentification& id) {
 }
 
 TEST(Outliers, RobustLossRecoversWithin5PercentAndPlainLeastSquaresIsWorse) {
-  GeneratedLog g = generate_log(Pendulum::paper(), kInput, sampling(4.0), {});
+  GeneratedLog g = generate_log(Pendulum::paper(), kIdentificationInput, sampling(4.0), {});
   // 1 % of the samples carry a +0.05 rad spike (a sensor glitch, 500 noise σ).
   add_position_noise(
       g.log, {.position_std = 1e-4, .quantization = 0.0, .outlier_fraction = 0.01, .outlier_size = 0.05, .seed = 11});
@@ -172,7 +165,7 @@ namespace {
 
 TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverConverge) {
   const Pendulum truth = Pendulum::paper();
-  MotionLog log = generate_log(truth, kInput, sampling(4.0), {}).log;
+  MotionLog log = generate_log(truth, kIdentificationInput, sampling(4.0), {}).log;
   add_position_noise(log, {.position_std = 1e-4, .quantization = 1e-4, .seed = 3});
   const JointIdentification id = identify(log, pendulum_options()).joints[0];
   const double f_plus = id.f_plus.total;
@@ -201,7 +194,7 @@ TEST(FPlusEndToEnd, BoundsTheTrueUnknownPartAndTheDerivedGainsMakeTheObserverCon
   const auto observe = [&](double delta) {
     SuperTwistingObserver<Model> observer(model, {Vec<1>(gains.alpha), Vec<1>(gains.lambda)}, delta);
     const SampledRun<1> run =
-        simulate_sampled(truth, kInput, Estimate<1>{}, {.delta = delta, .duration = 3.0, .truth = {}});
+        simulate_sampled(truth, kIdentificationInput, Estimate<1>{}, {.delta = delta, .duration = 3.0, .truth = {}});
     observer.reset(Estimate<1>{});
     Outcome o;
     for (std::size_t k = 0; k < run.samples.size(); ++k) {
@@ -278,7 +271,7 @@ TEST(NotIdentifiable, TheInformationMatrixNamesTheDirectionTheLogDoesNotDetermin
 TEST(NotIdentifiable, ALawTermTheLogDoesNotShowIsNamedAtItsBound) {
   // A Stribeck law fitted to a Coulomb–viscous pendulum by the equation error: no dip, so
   // Fs − Fc runs to its bound 0, where the Stribeck velocity has no effect (a zero column).
-  const GeneratedLog g = generate_log(Pendulum::paper(), kInput, sampling(4.0), {});
+  const GeneratedLog g = generate_log(Pendulum::paper(), kIdentificationInput, sampling(4.0), {});
   IdentificationOptions o = pendulum_options();
   o.model = FrictionModel::kStribeck;
   o.simulation_error = false;
@@ -294,7 +287,7 @@ TEST(NotIdentifiable, AWellConditionedEquationErrorFitIsNotRefused) {
   // 0.02 rad, as in the published example): its information matrix, scaled to unit columns, has
   // a condition number of about 20, but ceres::Covariance's rank test on the unscaled Jacobian
   // (a Stribeck velocity near 1e-9 beside forces near 0.3) refused it as not identifiable.
-  MotionLog log = generate_log(stribeck_joint(), kInput, sampling(10.0), {}).log;
+  MotionLog log = generate_log(stribeck_joint(), kIdentificationInput, sampling(10.0), {}).log;
   add_position_noise(
       log, {.position_std = 1e-4, .quantization = 1e-4, .outlier_fraction = 0.01, .outlier_size = 0.02, .seed = 1});
   IdentificationOptions o;

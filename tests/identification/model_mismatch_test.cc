@@ -17,19 +17,19 @@
 #include "stobench/plants/lugre_friction.h"
 #include "stobench/plants/stribeck_friction.h"
 #include "stobench/plants/truth_simulator.h"
+#include "tests/identification/identification_test_logs.h"
 
 namespace stobench {
 namespace {
 
-// The logs of friction_identification_test.cc: 1 ms sampling, a multisine of 1 N m RMS from 0.25
-// to 1.5 Hz; 4 s of it.
-const MultisineInput<1> kInput = schroeder_multisine<1>(1.0, 0.25, 6);
+// The logs of friction_identification_test.cc (tests/identification/identification_test_logs.h);
+// 4 s of them.
+using testing::kIdentificationInput;
+using testing::kStribeckFriction;
+using testing::stribeck_joint;
 constexpr double kDelta = 1e-3;
 constexpr double kDuration = 4.0;
 constexpr int kTruthPointsPerSample = 10;
-
-/// The Stribeck levels of the docs' stribeck_joint: Fc 0.25, Fs 0.4, vs 0.2 rad/s, σ2 0.2.
-const StribeckFriction kStribeck{.coulomb = 0.25, .static_friction = 0.4, .stribeck_velocity = 0.2, .viscous = 0.2};
 
 /// A state of the truth between two samples, with its true acceleration and the held input.
 struct TruthPoint {
@@ -41,8 +41,8 @@ struct MismatchLog {
   std::vector<TruthPoint> truth;
 };
 
-/// Runs plant under kInput held over each sample interval, logging y = q exactly (the noise is
-/// added per seed) and recording the truth kTruthPointsPerSample times per interval.
+/// Runs plant under kIdentificationInput held over each sample interval, logging y = q exactly
+/// (the noise is added per seed) and recording the truth kTruthPointsPerSample times per interval.
 template <class Law>
 MismatchLog simulate(const FrictionJoint<Law>& plant) {
   TruthSimulator<FrictionJoint<Law>> sim(plant, TruthIntegratorOptions{});
@@ -60,7 +60,7 @@ MismatchLog simulate(const FrictionJoint<Law>& plant) {
   };
   for (long k = 0; k < samples; ++k) {
     const double t = static_cast<double>(k) * kDelta;
-    const Vec<1> u = kInput(t, sim.q(), sim.qdot());
+    const Vec<1> u = kIdentificationInput(t, sim.q(), sim.qdot());
     m.log.t.push_back(t);
     m.log.q[0].push_back(sim.q()[0]);
     m.log.u[0].push_back(u[0]);
@@ -78,11 +78,7 @@ FrictionJoint<LuGreFriction> lugre_joint() {
   return {.inertia = 0.5,
           .gravity = 0.0,
           .offset = 0.0,
-          .joint_friction = {.bristle_stiffness = 1e5, .bristle_damping = 300.0, .steady_state = kStribeck}};
-}
-
-FrictionJoint<StribeckFriction> stribeck_joint() {
-  return {.inertia = 0.5, .gravity = 0.0, .offset = 0.0, .joint_friction = kStribeck};
+          .joint_friction = {.bristle_stiffness = 1e5, .bristle_damping = 300.0, .steady_state = kStribeckFriction}};
 }
 
 /// The quantity f+ must bound, along the run: the largest |q̈ − f̂(q, q̇, u)| of the observer's

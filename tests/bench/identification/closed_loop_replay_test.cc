@@ -23,6 +23,7 @@
 #include "stobench/plants/truth_simulator.h"
 #include "tests/support/run_command.h"
 #include "tests/support/scratch_dir.h"
+#include "tests/support/stobench_binary.h"
 
 namespace stobench {
 namespace {
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 using testing::run_command;
 using testing::shell_quote;
 
-const std::string kBinary = STOBENCH_BINARY;
+using testing::kStobenchBinary;
 constexpr double kPeriod = 1e-3, kKp = 160.18, kKv = 243.45, kGtau = 35.15065188, kLimit = 10.0;
 const ReplayModel kJoint{
     .label = "truth", .source = "test", .inertia = 95.0, .viscous = 200.0, .coulomb = 20.0, .offset = -3.0};
@@ -109,7 +110,7 @@ TEST(ClosedLoopReplay, ALogOfTheLoopReplaysWithZeroError) {
 TEST(ClosedLoopReplay, TheCommandWritesTheErrorsAndTheTrace) {
   const fs::path dir = testing::scratch_dir("stobench_replay", "command");
   const fs::path log = write_log(dir, synthetic_log(kGains).csv);
-  const auto result = run_command(kBinary + " replay " + shell_quote(log.string()) +
+  const auto result = run_command(kStobenchBinary + " replay " + shell_quote(log.string()) +
                                   " --parameters truth=95,200,20,-3 --out " + shell_quote((dir / "out").string()));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
@@ -129,8 +130,8 @@ TEST(ClosedLoopReplay, BadInputsNameThePlaceAndTheFix) {
   const fs::path dir = testing::scratch_dir("stobench_replay", "bad");
   const std::string good = synthetic_log(kGains).csv;
   const auto replay = [&](const std::string& text, const std::string& options) {
-    return run_command(kBinary + " replay " + shell_quote(write_log(dir, text).string()) + " " + options + " --out " +
-                       shell_quote((dir / "out").string()));
+    return run_command(kStobenchBinary + " replay " + shell_quote(write_log(dir, text).string()) + " " + options +
+                       " --out " + shell_quote((dir / "out").string()));
   };
   struct Case {
     std::string text, options, message;

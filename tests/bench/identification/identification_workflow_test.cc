@@ -12,6 +12,7 @@
 
 #include "tests/support/run_command.h"
 #include "tests/support/scratch_dir.h"
+#include "tests/support/stobench_binary.h"
 
 namespace stobench {
 namespace {
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 using testing::run_command;
 using testing::shell_quote;
 
-const std::string kBinary = STOBENCH_BINARY;
+using testing::kStobenchBinary;
 
 fs::path scratch_dir(const std::string& name) { return stobench::testing::scratch_dir("stobench_id_workflow", name); }
 
@@ -52,10 +53,11 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
   const fs::path dir = scratch_dir("ok");
   const fs::path scenario = dir / "block.json", log = dir / "log.csv", id = dir / "id.json";
   write_json(scenario, stribeck_block_scenario());
-  const auto sim = run_command(kBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log));
+  const auto sim =
+      run_command(kStobenchBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log));
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const auto fit =
-      run_command(kBinary + " identify " + shell_quote(log) + " --model stribeck --out " + shell_quote(id));
+      run_command(kStobenchBinary + " identify " + shell_quote(log) + " --model stribeck --out " + shell_quote(id));
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
 
   // The observer's run: the same block and input, noise-free (the setting of the paper's
@@ -69,7 +71,7 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
   study.erase("measurement");
   const fs::path study_file = dir / "study.json";
   write_json(study_file, study);
-  const auto run = run_command(kBinary + " run " + shell_quote(study_file) + " --identification " +
+  const auto run = run_command(kStobenchBinary + " run " + shell_quote(study_file) + " --identification " +
                                shell_quote(id.string() + "=sto_id") + " --quiet --out " + shell_quote(dir / "out"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
 
@@ -107,7 +109,7 @@ TEST(IdentificationWorkflow, LogIdentifyRunTheObserverConvergesWithTheIdentified
 /// message, and no study directory.
 void expect_rejected(const fs::path& dir, const fs::path& scenario, const std::string& identification,
                      const std::string& fragment) {
-  const auto r = run_command(kBinary + " run " + shell_quote(scenario) + " --identification " +
+  const auto r = run_command(kStobenchBinary + " run " + shell_quote(scenario) + " --identification " +
                              shell_quote(identification) + " --quiet --out " + shell_quote(dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << identification << "\n" << r.output;
   EXPECT_NE(r.output.find(fragment), std::string::npos) << identification << "\n" << r.output;
@@ -120,11 +122,13 @@ TEST(IdentificationWorkflow, MalformedAndMismatchedIdentificationFilesExitTwoNam
   nlohmann::json short_scenario = stribeck_block_scenario();
   short_scenario["sampling"]["duration"] = 3.0;
   write_json(scenario, short_scenario);
-  ASSERT_EQ(run_command(kBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log)).exit_code,
-            0);
-  ASSERT_EQ(run_command(kBinary + " identify " + shell_quote(log) + " --no-law-comparison --out " + shell_quote(id))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_command(kStobenchBinary + " simulate-log " + shell_quote(scenario) + " --out " + shell_quote(log)).exit_code,
+      0);
+  ASSERT_EQ(
+      run_command(kStobenchBinary + " identify " + shell_quote(log) + " --no-law-comparison --out " + shell_quote(id))
+          .exit_code,
+      0);
   const nlohmann::json good = read_json(id);
 
   std::ofstream(dir / "not_json.json") << "{\"schema\": ";
@@ -161,19 +165,20 @@ TEST(IdentificationWorkflow, BadScenarioForSimulateLogExitsTwoNamingThePathAndWr
   typo["sampling"]["durration"] = 3.0;
   write_json(dir / "typo.json", typo);
   const fs::path log = dir / "log.csv";
-  auto r = run_command(kBinary + " simulate-log " + shell_quote(dir / "typo.json") + " --out " + shell_quote(log));
+  auto r =
+      run_command(kStobenchBinary + " simulate-log " + shell_quote(dir / "typo.json") + " --out " + shell_quote(log));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("typo.json: $.sampling.durration: unknown key \"durration\""), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(log));
 
   write_json(dir / "valid.json", stribeck_block_scenario());
-  r = run_command(kBinary + " simulate-log " + shell_quote(dir / "valid.json") + " --noise -1 --out " +
+  r = run_command(kStobenchBinary + " simulate-log " + shell_quote(dir / "valid.json") + " --noise -1 --out " +
                   shell_quote(log));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("$.measurement.noise.std"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(log));
 
-  r = run_command(kBinary + " simulate-log nonsense --out " + shell_quote(log));
+  r = run_command(kStobenchBinary + " simulate-log nonsense --out " + shell_quote(log));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("\"nonsense\" is neither a scenario file nor a built-in name (pendulum, stribeck_joint)"),
             std::string::npos)

@@ -18,6 +18,7 @@
 #include "bench/study/scenario.h"
 #include "tests/support/run_command.h"
 #include "tests/support/scratch_dir.h"
+#include "tests/support/stobench_binary.h"
 
 namespace stobench {
 namespace {
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 using testing::run_command;
 using testing::shell_quote;
 
-const std::string kBinary = STOBENCH_BINARY;
+using testing::kStobenchBinary;
 
 fs::path scratch_dir(const std::string& name) { return stobench::testing::scratch_dir("stobench_estimate", name); }
 
@@ -69,11 +70,11 @@ TEST(LogEstimation, ASimulatedLogGivesThroughEstimateTheVelocityErrorsOfRun) {
   const nlohmann::json document = noisy_paper_example();
   const fs::path scenario_file = dir / "noisy_paper_example.json", log = dir / "log.csv", out = dir / "est";
   write_text(scenario_file, document.dump(2));
-  const auto sim = run_command(kBinary + " simulate-log " + shell_quote(scenario_file) + " --with-velocity --out " +
-                               shell_quote(log));
+  const auto sim = run_command(kStobenchBinary + " simulate-log " + shell_quote(scenario_file) +
+                               " --with-velocity --out " + shell_quote(log));
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const auto est = run_command(kBinary + " estimate " + shell_quote(log) + " --scenario " + shell_quote(scenario_file) +
-                               " --out " + shell_quote(out));
+  const auto est = run_command(kStobenchBinary + " estimate " + shell_quote(log) + " --scenario " +
+                               shell_quote(scenario_file) + " --out " + shell_quote(out));
   ASSERT_EQ(est.exit_code, 0) << est.output;
 
   // What `run` computes for the scenario's first replicate (the cell every study runs first).
@@ -92,7 +93,7 @@ TEST(LogEstimation, ASimulatedLogGivesThroughEstimateTheVelocityErrorsOfRun) {
   }
   // A subset, by label, in the order asked.
   const auto subset =
-      run_command(kBinary + " estimate " + shell_quote(log) + " --scenario " + shell_quote(scenario_file) +
+      run_command(kStobenchBinary + " estimate " + shell_quote(log) + " --scenario " + shell_quote(scenario_file) +
                   " --estimators levant,luenberger --out " + shell_quote(dir / "subset"));
   ASSERT_EQ(subset.exit_code, 0) << subset.output;
   const nlohmann::json two = read_json(dir / "subset" / "summary.json")["estimators"];
@@ -199,7 +200,7 @@ TEST(LogEstimation, TheIdentifiedOffsetIsAKnownForce) {
 
 /// `estimate ARGS` exits with code 2 and the message holds every fragment; no summary is written.
 void expect_rejected(const fs::path& dir, const std::string& args, const std::vector<std::string>& fragments) {
-  const auto r = run_command(kBinary + " estimate " + args + " --out " + shell_quote(dir / "rejected"));
+  const auto r = run_command(kStobenchBinary + " estimate " + args + " --out " + shell_quote(dir / "rejected"));
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
   for (const std::string& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << args << "\n" << r.output;
   EXPECT_FALSE(fs::exists(dir / "rejected" / "summary.json")) << args;
@@ -237,8 +238,8 @@ TEST(LogEstimation, BadLogsUnknownEstimatorsAndMissingGainsAreRefusedByName) {
   // Without a velocity column and without a reference asked for: the traces only, and it says so.
   s["sampling"]["delta"] = 1e-3;
   write_text(scenario, s.dump());
-  const auto none = run_command(kBinary + " estimate " + shell_quote(log) + " --scenario " + shell_quote(scenario) +
-                                " --estimators luenberger --out " + shell_quote(dir / "none"));
+  const auto none = run_command(kStobenchBinary + " estimate " + shell_quote(log) + " --scenario " +
+                                shell_quote(scenario) + " --estimators luenberger --out " + shell_quote(dir / "none"));
   ASSERT_EQ(none.exit_code, 0) << none.output;
   EXPECT_NE(none.output.find("has no velocity column: no errors can be computed"), std::string::npos) << none.output;
   const nlohmann::json summary = read_json(dir / "none" / "summary.json");

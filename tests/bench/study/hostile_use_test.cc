@@ -18,6 +18,7 @@
 
 #include "bench/io/json_document.h"
 #include "tests/support/run_command.h"
+#include "tests/support/stobench_binary.h"
 
 namespace stobench {
 namespace {
@@ -25,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::shell_quote;
 
-const std::string kBinary = STOBENCH_BINARY;
+using testing::kStobenchBinary;
 
 /// A study of 2 seeds × 2 estimators that runs in a fraction of a second.
 nlohmann::json tiny_study(const std::string& name) {
@@ -78,11 +79,11 @@ class HostileUse : public ::testing::Test {
 
   /// The command line of `stobench run` on a scenario file into dir_/out.
   std::string run_line(const std::string& scenario) const {
-    return kBinary + " run " + shell_quote(scenario) + " --quiet --out " + shell_quote((dir_ / "out").string());
+    return kStobenchBinary + " run " + shell_quote(scenario) + " --quiet --out " + shell_quote((dir_ / "out").string());
   }
 
   testing::CommandResult stobench(const std::string& arguments) const {
-    return testing::run_command(kBinary + " " + arguments);
+    return testing::run_command(kStobenchBinary + " " + arguments);
   }
 
   /// `stobench merge SHARDS... --out dir_/t.json`.
@@ -318,8 +319,8 @@ TEST_F(HostileUse, MergeRefusesToWriteIntoAShard) {
 pid_t start_run(const std::string& scenario, const fs::path& out) {
   const pid_t child = ::fork();
   if (child == 0) {
-    ::execl(kBinary.c_str(), kBinary.c_str(), "run", scenario.c_str(), "--out", out.c_str(), "--threads", "1",
-            "--quiet", static_cast<char*>(nullptr));
+    ::execl(kStobenchBinary.c_str(), kStobenchBinary.c_str(), "run", scenario.c_str(), "--out", out.c_str(),
+            "--threads", "1", "--quiet", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return child;

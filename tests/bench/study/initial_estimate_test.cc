@@ -6,6 +6,7 @@
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
+#include "tests/bench/study/first_estimator_outcome.h"
 #include "tests/bench/study/scenario_error.h"
 
 namespace stobench {
@@ -28,27 +29,25 @@ nlohmann::json pendulum_with_start(const nlohmann::json& initial_estimate, const
   return j;
 }
 
-EstimatorOutcome run_one(const nlohmann::json& scenario) {
-  const Scenario s = parse_scenario(scenario, "inline");
-  return run_cell(parse_case(s.grid[0].scenario, "inline"), 0, 0, s.base_seed).estimators.at(0);
-}
-
 TEST(InitialEstimate, GivenValuesAreWhereTheObserverStarts) {
   for (const std::string feedback : {"true_state", "estimate"}) {
     // From the true state x̂(0) = x(0) the error starts at 0 and, noise-free, stays at the
     // discretization's scale (the observer's model misses the pendulum's dry friction): far below
     // the 0.785 of the zero start.
-    const EstimatorOutcome exact = run_one(pendulum_with_start({{"q", {kQ0}}, {"qdot", {0.0}}}, feedback));
+    const EstimatorOutcome exact =
+        testing::first_estimator_outcome(pendulum_with_start({{"q", {kQ0}}, {"qdot", {0.0}}}, feedback));
     EXPECT_LT(exact.position.peak, 1e-4) << feedback;
-    const EstimatorOutcome zero = run_one(pendulum_with_start("zero", feedback));
+    const EstimatorOutcome zero = testing::first_estimator_outcome(pendulum_with_start("zero", feedback));
     EXPECT_NEAR(zero.position.peak, kQ0, 2e-3) << feedback;
     // x̂1(0) = q(0) + 0.25: the largest position error is the initial one, less at most one step's correction
     // δ λ √0.25 = 1e-4 · 17 · 0.5 = 8.5e-4, and never more.
-    const EstimatorOutcome offset = run_one(pendulum_with_start({{"q", {kQ0 + 0.25}}, {"qdot", {0.0}}}, feedback));
+    const EstimatorOutcome offset =
+        testing::first_estimator_outcome(pendulum_with_start({{"q", {kQ0 + 0.25}}, {"qdot", {0.0}}}, feedback));
     EXPECT_LE(offset.position.peak, 0.25 + 1e-12) << feedback;
     EXPECT_GE(offset.position.peak, 0.25 - 8.5e-4 - 1e-12) << feedback;
     // x̂2(0) = 3 against q̇(0) = 0: the velocity error starts at 3 (the observer only pulls it down).
-    const EstimatorOutcome fast = run_one(pendulum_with_start({{"q", {kQ0}}, {"qdot", {3.0}}}, feedback));
+    const EstimatorOutcome fast =
+        testing::first_estimator_outcome(pendulum_with_start({{"q", {kQ0}}, {"qdot", {3.0}}}, feedback));
     EXPECT_NEAR(fast.velocity.peak, 3.0, 0.05) << feedback;
   }
 }

@@ -11,6 +11,7 @@
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/table_report.h"
+#include "tests/bench/study/first_estimator_outcome.h"
 #include "tests/bench/study/scenario_error.h"
 
 namespace stobench {
@@ -29,11 +30,6 @@ nlohmann::json pendulum_with_window(double t0, double t1) {
   return j;
 }
 
-EstimatorOutcome run_one(const nlohmann::json& scenario) {
-  const Scenario s = parse_scenario(scenario, "inline");
-  return run_cell(parse_case(s.grid[0].scenario, "inline"), 0, 0, s.base_seed).estimators.at(0);
-}
-
 TEST(WindowMetrics, AgreeWithThePeakAndWithTheMetricsAfterConvergence) {
   // Over the whole run (the paper's 1.5 s) the window's max is the peak, sample for sample.
   auto window = [](double t0, double t1) {
@@ -42,19 +38,19 @@ TEST(WindowMetrics, AgreeWithThePeakAndWithTheMetricsAfterConvergence) {
     j["metrics"]["velocity_band"] = 0.1;  // the chattering of the explicit scheme at δ = 1e-4 is above 5e-3
     return j;
   };
-  const EstimatorOutcome whole = run_one(window(0.0, 1.5));
+  const EstimatorOutcome whole = testing::first_estimator_outcome(window(0.0, 1.5));
   ASSERT_TRUE(whole.velocity_in_window && whole.position_in_window);
   EXPECT_EQ(whole.velocity_in_window->max, whole.velocity.peak);
   EXPECT_EQ(whole.position_in_window->max, whole.position.peak);
   // From the convergence time to the end the window holds the samples "after convergence": the
   // same RMS (to rounding of the sums, 1e-12 relative) and the same max.
   ASSERT_TRUE(whole.velocity.convergence_time.has_value());
-  const EstimatorOutcome after = run_one(window(*whole.velocity.convergence_time, 1.5));
+  const EstimatorOutcome after = testing::first_estimator_outcome(window(*whole.velocity.convergence_time, 1.5));
   EXPECT_NEAR(after.velocity_in_window->rms, after.velocity.rms_after_convergence,
               1e-12 * after.velocity.rms_after_convergence);
   EXPECT_EQ(after.velocity_in_window->max, after.velocity.max_after_convergence);
   // A window before convergence holds larger errors than the run after it.
-  const EstimatorOutcome early = run_one(window(0.0, 0.5 * *whole.velocity.convergence_time));
+  const EstimatorOutcome early = testing::first_estimator_outcome(window(0.0, 0.5 * *whole.velocity.convergence_time));
   EXPECT_GT(early.velocity_in_window->rms, 10 * after.velocity.rms_after_convergence);
 }
 
