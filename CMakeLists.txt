@@ -63,11 +63,15 @@ target_compile_options(stobench_options INTERFACE -Wall -Wextra -Wpedantic
 target_include_directories(stobench_options INTERFACE ${PROJECT_SOURCE_DIR})
 # Our executables link with lld where it is installed (Debian lld; scripts/install_deps.sh installs
 # it): a test binary under the sanitizers links in 1.0 s of CPU with it and 3.1 s with GNU ld, and
-# the suite is some fifty binaries. The linker changes no number the binaries compute.
-include(CheckLinkerFlag)
-check_linker_flag(CXX -fuse-ld=lld STOBENCH_HAVE_LLD)
-if(STOBENCH_HAVE_LLD)
-  target_link_options(stobench_options INTERFACE -fuse-ld=lld)
+# the suite is some fifty binaries. The linker changes no number the binaries compute. Only when
+# stobench is the top-level project: the static library's link options would reach the link line
+# of a consumer that adds stobench with add_subdirectory.
+if(PROJECT_IS_TOP_LEVEL)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld STOBENCH_HAVE_LLD)
+  if(STOBENCH_HAVE_LLD)
+    target_link_options(stobench_options INTERFACE -fuse-ld=lld)
+  endif()
 endif()
 
 # The library's headers are included as "stobench/estimators/...", "stobench/plants/...", the

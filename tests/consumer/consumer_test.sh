@@ -7,7 +7,7 @@
 # Each consumer build runs tests/consumer/observe_log.cc (the super-twisting observer on a user's own
 # model) on a log of samples, and its estimates must equal the bench's on the same log bit for bit
 # (the same operations in the same order: no tolerance). The consumer's compile line must carry
-# none of stobench's flags, and its link line none of the bench's dependencies.
+# none of stobench's flags, and its link line none of the bench's dependencies nor our link options.
 # Usage: consumer_test.sh BUILD_DIR   (a configured and built stobench build; prints its steps)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -43,6 +43,9 @@ PY
   if grep -Eiq 'ceres|glog|gflags|cli11|gtest|benchmark' <<<"$link"; then
     fail "$name: the consumer links a bench dependency: $link"
   fi
+  case " $link " in
+    *" -fuse-ld="* | *" -fsanitize"*) fail "$name: the consumer's link line carries stobench's link options: $link" ;;
+  esac
   echo "  $name link line: $link"
   "$dir/observe_log" "$work/log.csv" "${MODEL_ARGS[@]}" >"$work/$name.csv"
   /usr/bin/python3 "$repo/tests/consumer/compare_estimates.py" "$work/reference.csv" "$work/$name.csv" ||

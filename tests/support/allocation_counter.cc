@@ -15,9 +15,19 @@ void* counted_allocation(std::size_t size) {
 
 std::size_t stobench::testing::allocations_on_this_thread() { return allocation_count; }
 
+// Every form a default new-expression or the standard library (std::stable_sort's buffer:
+// nothrow) uses, so that whatever allocates here also frees here: a form left out stays the
+// sanitizer runtime's, whose memory the free() below would release with the wrong function.
 void* operator new(std::size_t size) { return counted_allocation(size); }
 void* operator new[](std::size_t size) { return counted_allocation(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++allocation_count;
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
