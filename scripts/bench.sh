@@ -12,8 +12,8 @@
 #     LONG_LOG_SECONDS (default 1000: a million samples at 1 ms) of the stribeck_joint block, their
 #     peak memory and time, to long_log_identification.json;
 # and renders them with `stobench bench-report` to step_cost.md.
-# Usage: scripts/bench.sh [build-dir]. Takes about 15 minutes (after the build); on a shared
-# machine, run it when the load is low (the files record the load average).
+# Usage: scripts/bench.sh [build-dir]. Takes about 11 minutes on 2 idle cores (after the build);
+# on a shared machine, run it when the load is low (the files record the load average).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$(realpath -m "${1:-$repo/build}")"
