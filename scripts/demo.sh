@@ -45,8 +45,8 @@ if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); i
     --out "$repo/results/emps/idim.json")
   # The observers on the real encoder, with the gains and model of the project's own fit of DATA_EMPS,
   # against the non-causal zero-phase reference velocity; the traces hold the data, so only the
-  # tables, the fit's parameters and one figure are published. The rules' noise is the encoder's
-  # own: its resolution of 5e-8 m over sqrt(12). No law comparison: the log shows no Stribeck dip, so
+  # tables, the fit's parameters, one figure and its window of the estimates are published. The
+  # rules' noise is the encoder's own: its resolution of 5e-8 m over sqrt(12). No law comparison: the log shows no Stribeck dip, so
   # the Stribeck fit, which costs nine times the chosen one, ends "not identifiable" and compares nothing.
   # Independent shooting segments: the log is closed-loop, and the linked segments' free simulation
   # drifts (docs/identification.md); that fit is published beside it for the comparison.
@@ -63,6 +63,9 @@ if emps_dir="$("$python" -c 'import sys; sys.path.insert(0, "bench/datasets"); i
     cp "$build_dir/emps/estimate_$run/summary.md" "results/emps/observers_$run.md"
   done
   "$python" bench/plots/plot_estimates.py "$build_dir/emps/estimate_DATA_EMPS/summary.json" results/emps/observers 2.9 3.5
+  # The figure's window as numbers: the observers' outputs and the reference velocity only, no measured column.
+  "$python" bench/datasets/emps_window.py "$build_dir/emps/estimate_DATA_EMPS/summary.json" \
+    results/emps/observers_DATA_EMPS_window.csv 2.9 3.5
   # The closed loop simulated again from its recorded reference (stobench replay), with the benchmark's
   # published estimates and with the project's fit: the relative errors of position and velocity, and a
   # figure; the traces hold the data and stay in build/.

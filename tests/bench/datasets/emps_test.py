@@ -8,6 +8,7 @@ Usage: emps_test.py STOBENCH_BINARY   (the data from $STOBENCH_EMPS_DIR or ../sh
 exit 77, which ctest reports as skipped, with a line saying so when they are not there)
 """
 
+import csv
 import json
 import os
 import shutil
@@ -19,6 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "bench" / "datasets"))
 import emps  # noqa: E402
+import emps_window  # noqa: E402
 
 SAMPLES = 24841  # 24.84 s at 1 kHz (the benchmark's description)
 # Janot, Gautier and Brunot (2019): the IDIM-LS estimates of M, Fv, Fc and the offset on DATA_EMPS.
@@ -136,6 +138,10 @@ class Emps(unittest.TestCase):
                                  capture_output=True, text=True, cwd=tmp)
             self.assertEqual(run.returncode, 0, run.stderr)
             ours = json.loads((Path(tmp) / "est" / "summary.json").read_text())
+            # The published window (scripts/demo.sh: 2.9 to 3.5 s, as the figure) from this run's traces.
+            emps_window.write_window(Path(tmp) / "est" / "summary.json", Path(tmp) / "window.csv", 2.9, 3.5)
+            with open(Path(tmp) / "window.csv", newline="") as f:
+                our_window = list(csv.reader(f))
         self.assertEqual(ours["reference"], published["reference"])
         self.assertEqual([e["label"] for e in ours["estimators"]], [e["label"] for e in published["estimators"]])
         for mine, theirs in zip(ours["estimators"], published["estimators"]):
@@ -145,8 +151,25 @@ class Emps(unittest.TestCase):
                 self.assertAlmostEqual(mine["reference_metrics"][key], theirs["reference_metrics"][key],
                                        delta=1e-9 * max(1.0, abs(theirs["reference_metrics"][key])),
                                        msg=f"{mine['label']}.{key}")
-        # The traces hold the benchmark's data: none is published.
-        self.assertEqual(sorted(p.name for p in (root / "results" / "emps").glob("*.csv")), [])
+        # The traces hold the benchmark's data: only the window of the observers' own outputs is published,
+        # with no measured column and no position estimate (which follows the encoder to its resolution).
+        self.assertEqual(sorted(p.name for p in (root / "results" / "emps").glob("*.csv")),
+                         ["observers_DATA_EMPS_window.csv"])
+        with open(root / "results" / "emps" / "observers_DATA_EMPS_window.csv", newline="") as f:
+            published_window = list(csv.reader(f))
+        header = published_window[0]
+        self.assertEqual(header[:2], ["t", "qdot_reference"])
+        self.assertFalse([c for c in header if c == "q" or c.endswith("q_hat") and not c.endswith("qdot_hat")], header)
+        self.assertEqual(header, our_window[0])
+        self.assertEqual(len(published_window), len(our_window))
+        times = [float(r[0]) for r in published_window[1:]]
+        self.assertGreaterEqual(min(times), 2.9)
+        self.assertLessEqual(max(times), 3.5)
+        self.assertEqual(len(times), 601)  # 1 kHz over 0.6 s, both ends included
+        for mine, theirs in zip(our_window[1:], published_window[1:]):
+            for a, b in zip(mine, theirs):
+                # As the table above: the same bits from the same binary, 1e-9 for another libm.
+                self.assertAlmostEqual(float(a), float(b), delta=1e-9 * max(1.0, abs(float(b))))
 
     def test_the_closed_loop_replay_reproduces_the_measured_motion(self):
         # The benchmark's drive around the identified joint, driven by the recorded qg (stobench replay), with
