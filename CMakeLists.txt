@@ -155,6 +155,10 @@ endif()
 
 if(STOBENCH_FUZZ)
   add_subdirectory(tests/fuzz)
+  if(STOBENCH_UNITY)
+    include(cmake/fuzz_coverage.cmake)
+    stobench_keep_fuzzed_sources_out_of_unity(${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_allowlist.txt)
+  endif()
 endif()
 
 message(STATUS "stobench ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}, werror=${STOBENCH_WERROR}, "
