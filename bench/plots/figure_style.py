@@ -177,6 +177,7 @@ def legend_below(legend_ax, source_ax, columns=5):
 def save(fig, stem):
     """Writes STEM.png (200 dpi) and STEM.pdf; identical files on every rerun. Returns the PNG path."""
     png = stem.with_suffix(".png")
+    stem.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=200, metadata={"Software": None})
     fig.savefig(stem.with_suffix(".pdf"), metadata={"Creator": None, "Producer": None, "CreationDate": None})
     plt.close(fig)

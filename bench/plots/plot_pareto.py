@@ -5,8 +5,10 @@ cost Google Benchmark measured (scripts/bench.sh), rendered from the two JSON fi
 Usage: plot_pareto.py TABLE.json STEP_COST.json [OUT_DIR]
   <study>_pareto.{png,pdf}  per estimator of the study's first grid point: median RMS velocity
                             error after convergence (5-95 % bar) against the median CPU time of
-                            one step of its n = 1 benchmark (StepCost/<name>_n1); the estimators
-                            no other one beats on both are joined as the Pareto front
+                            one step of its benchmark on the paper's model
+                            (StepCost/<name>_paper_n1), or on the n = 1 benchmark model where
+                            it has none (StepCost/<name>_n1); the estimators no other one beats
+                            on both are joined as the Pareto front
 An estimator without a step-cost benchmark, or that did not converge, is left out and named in
 the figure's caption on standard output.
 """
@@ -16,17 +18,21 @@ from pathlib import Path
 
 import figure_style as style
 
-# The step-cost benchmark of each estimator kind (bench/timing/step_cost_benchmark.cc).
-BENCHMARK_OF_KIND = {
-    "super_twisting": "sto_explicit_euler",
-    "super_twisting_semi_implicit": "sto_semi_implicit",
-    "super_twisting_implicit": "sto_implicit",
-    "levant": "levant",
-    "luenberger": "luenberger",
-    "high_gain": "high_gain",
-    "ekf": "ekf",
-    "kalman": "kalman",
-    "kalman_ca": "kalman_ca",
+# The step-cost benchmarks of each estimator kind (bench/timing/step_cost_benchmark.cc and
+# step_cost_baselines_benchmark.cc), in order of preference: the estimator on the paper's own model
+# (PlantNominalModel<Pendulum>, the rows named *_paper_n1) where there is one, else on the n = 1
+# benchmark model.
+BENCHMARKS_OF_KIND = {
+    "super_twisting": ("sto_paper_explicit_euler_n1", "sto_explicit_euler_n1"),
+    "super_twisting_semi_implicit": ("sto_paper_semi_implicit_n1", "sto_semi_implicit_n1"),
+    "super_twisting_implicit": ("sto_paper_implicit_n1", "sto_implicit_n1"),
+    "levant": ("levant_n1",),
+    "luenberger": ("luenberger_paper_n1", "luenberger_n1"),
+    "high_gain": ("high_gain_paper_n1", "high_gain_n1"),
+    "ekf": ("ekf_paper_n1", "ekf_n1"),
+    "ekf_friction": ("ekf_friction_paper_n1",),
+    "kalman": ("kalman_n1",),
+    "kalman_ca": ("kalman_ca_n1",),
 }
 
 
@@ -46,14 +52,14 @@ def points(table, costs):
         if row["grid_index"] != 0:
             continue
         label = row["estimator"]
-        benchmark = BENCHMARK_OF_KIND.get(kinds[label])
+        benchmark = next((b for b in BENCHMARKS_OF_KIND.get(kinds[label], ()) if b in costs), None)
         rms = row["velocity"]["rms_after_convergence"]
-        if benchmark is None or f"{benchmark}_n1" not in costs:
+        if benchmark is None:
             left_out.append(f"{label} (no step-cost benchmark)")
         elif rms["median"] is None:
             left_out.append(f"{label} (did not converge)")
         else:
-            found.append((label, costs[f"{benchmark}_n1"], (rms["median"], rms["q05"], rms["q95"])))
+            found.append((label, costs[benchmark], (rms["median"], rms["q05"], rms["q95"])))
     return found, left_out
 
 

@@ -281,8 +281,13 @@ def main():
                        f"{name}: a trace {trace.name} and no figure")
             if table["scenario"].get("sweep"):
                 expect((out / f"{table['study']}_errors.png").exists(), f"{name}: a sweep and no error figure")
-        plot_pareto.plot(tables["paper_example"], json.loads((results / "bench" / "step_cost.json").read_text()),
-                         work / "studies" / "paper_example")
+        _, pareto_caption = plot_pareto.plot(tables["paper_example"],
+                                             json.loads((results / "bench" / "step_cost.json").read_text()),
+                                             work / "studies" / "paper_example")
+        # results/bench/step_cost.json times every estimator the paper example runs (the two
+        # EKFs on the paper's model too), so none may be left out of its Pareto figure for want of one.
+        expect("no step-cost benchmark" not in pareto_caption,
+               f"paper_example: an estimator without its step-cost row in the Pareto figure: {pareto_caption}")
         once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
         expect("no seeds figure: every seed gives the same error" in once,
                f"seeds that do not differ: figures.md does not say why there is no seeds figure:\n{once}")
