@@ -58,7 +58,8 @@ stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc ben
 stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_knowledge_test.cc
                   bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc
                   bench/study/scenario_validation_test.cc)
-stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/initial_estimate_test.cc
+stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/merged_traces_test.cc
+                  bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc
                   bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc
                   bench/study/signal_plant_test.cc bench/study/model_parameters_test.cc)

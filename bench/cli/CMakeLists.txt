@@ -1,7 +1,7 @@
 # The stobench command line: one file of subcommands per concern.
 add_executable(stobench stobench_main.cc bench_report_commands.cc discretization_commands.cc estimate_commands.cc
                identify_commands.cc
-               paper_commands.cc plant_commands.cc replay_commands.cc run_commands.cc slurm_commands.cc tune_commands.cc
+               paper_commands.cc plant_commands.cc replay_commands.cc run_commands.cc scenario_inputs.cc slurm_commands.cc tune_commands.cc
                validate_commands.cc)
 target_link_libraries(stobench PRIVATE bench_experiments bench_tuning bench_identification bench_timing_report
                       CLI11::CLI11)

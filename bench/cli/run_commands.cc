@@ -7,8 +7,7 @@
 #include <memory>
 
 #include "bench/cli/commands.h"
-#include "bench/identification/identification_source.h"
-#include "bench/io/json_document.h"
+#include "bench/cli/scenario_inputs.h"
 #include "bench/io/progress_bar.h"
 #include "bench/io/provenance.h"
 #include "bench/io/stop_signals.h"
@@ -21,7 +20,6 @@
 #include "bench/study/study_runner.h"
 #include "bench/study/table_columns.h"
 #include "bench/study/table_report.h"
-#include "bench/tuning/gain_tuner.h"
 
 namespace stobench {
 namespace {
@@ -32,10 +30,7 @@ struct RunOptions {
   int threads = 0;
   std::string shard = "0/1";
   bool quiet = false;
-  std::vector<std::string> gains;            ///< tuned-gains files, applied in order
-  std::vector<std::string> identifications;  ///< FILE[=LABEL[:RULE]], applied in order, after the gains
-  std::vector<std::string> traces;           ///< cells g<G>_r<R> to trace, in place of the scenario's
-  int trace_stride = 0;                      ///< 0: the scenario's (1 without one)
+  ScenarioInputs inputs;
 };
 
 /// Where a table's Markdown goes: beside it, table.json -> table.md.
@@ -54,18 +49,7 @@ void write_markdown_beside(const std::string& table_path, const char* indent) {
 }
 
 void run(const RunOptions& o) {
-  nlohmann::json document = read_json_file(o.scenario);
-  for (const std::string& file : o.gains) document = apply_tuned_gains(document, read_json_file(file), file);
-  for (const std::string& text : o.identifications) {
-    const IdentificationUse use = parse_identification_use(text);
-    document = apply_identification(document, o.scenario, read_json_file(use.file), use);
-  }
-  Scenario scenario = parse_scenario(document, o.scenario);
-  if (!o.traces.empty()) {
-    scenario.traces.cells.clear();
-    for (const std::string& cell : o.traces) scenario.traces.cells.push_back(parse_cell_id(cell, scenario, "--traces"));
-  }
-  if (o.trace_stride > 0) scenario.traces.stride = o.trace_stride;
+  const Scenario scenario = load_scenario(o.scenario, o.inputs);
   StudyOptions options;
   options.out_dir = o.out;
   options.threads = o.threads;
@@ -93,8 +77,12 @@ void merge_shards(const std::vector<std::string>& shard_dirs, const std::string&
     throw std::invalid_argument("merge --out " + table_path +
                                 ": give the table a .json name; its Markdown goes beside it as .md");
   }
-  merge_studies(shard_dirs, table_path);
+  const int traces = merge_studies(shard_dirs, table_path);
   write_markdown_beside(table_path, "");
+  if (traces > 0) {
+    std::printf("gathered the traces of %d cell(s) in %s\n", traces,
+                (std::filesystem::path(table_path).parent_path() / "traces").c_str());
+  }
 }
 
 void print_catalogue(const char* title, const std::vector<std::pair<std::string, std::string>>& entries) {
@@ -133,23 +121,7 @@ void add_run_commands(CLI::App& app) {
   run_cmd->add_option("--shard", run_options->shard, "run shard i of N (0 <= i < N), e.g. for a Slurm job array")
       ->capture_default_str();
   run_cmd->add_flag("--quiet", run_options->quiet, "no progress on standard error");
-  run_cmd
-      ->add_option("--gains", run_options->gains,
-                   "tuned-gains file of `stobench tune` (repeatable): its params replace those of the estimator "
-                   "with its label")
-      ->check(CLI::ExistingFile);
-  run_cmd->add_option(
-      "--identification", run_options->identifications,
-      "FILE[=LABEL[:condition5|levant]] (repeatable): the gains and nominal model of the super_twisting "
-      "(and levant) estimators, or of the one labelled LABEL, from an identification file of "
-      "`stobench identify` (docs/identification.md)");
-  run_cmd
-      ->add_option("--traces", run_options->traces,
-                   "cells g<G>_r<R> (comma-separated) whose time series to keep in OUT/NAME/traces/, in place of "
-                   "the scenario's \"traces\"; a finished cell without its trace is run again")
-      ->delimiter(',');
-  run_cmd->add_option("--trace-stride", run_options->trace_stride, "keep every k-th sample in a trace")
-      ->check(CLI::Range(1, 1 << 30));
+  add_scenario_input_options(*run_cmd, run_options->inputs);
   run_cmd->callback([run_options] { run(*run_options); });
 
   auto merge_dirs = std::make_shared<std::vector<std::string>>();

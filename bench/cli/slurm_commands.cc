@@ -7,7 +7,7 @@
 //   slurm/NAME.array.sh, slurm/NAME.merge.sh   the batch scripts, as submitted
 //   slurm/NAME-<array>_<task>.log, slurm/NAME-merge-<job>.log   the jobs' output
 //   shards/<task>/NAME/   the shard of each task (resumable: finished cells are kept)
-//   NAME/table.json, NAME/table.md   the merged study
+//   NAME/table.json, NAME/table.md   the merged study, NAME/traces/ the traced cells (--traces)
 
 #include <sys/wait.h>
 
@@ -23,8 +23,7 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
-#include "bench/io/json_document.h"
-#include "bench/io/json_reader.h"
+#include "bench/cli/scenario_inputs.h"
 #include "bench/io/provenance.h"
 #include "bench/io/shell_quote.h"
 #include "bench/study/scenario.h"
@@ -40,6 +39,7 @@ struct SlurmOptions {
   std::string out;
   std::string tasks;                        ///< the array indices to submit; empty: every shard
   std::vector<std::string> sbatch_options;  ///< after "--", given to both sbatch calls
+  ScenarioInputs inputs;                    ///< given to every shard's run
 };
 
 /// The absolute paths a batch script names.
@@ -52,7 +52,8 @@ struct StudyPaths {
   fs::path merged_table() const { return out / name / "table.json"; }
 };
 
-std::string array_script(const StudyPaths& p, int shards) {
+/// inputs: the scenario's inputs as arguments of run (run_arguments).
+std::string array_script(const StudyPaths& p, int shards, const std::string& inputs) {
   return "#!/bin/bash\n"
          "# Written by stobench slurm: task i of the array runs shard i/" +
          std::to_string(shards) + " of study " + p.name +
@@ -60,8 +61,8 @@ std::string array_script(const StudyPaths& p, int shards) {
          "set -euo pipefail\n"
          "shard=\"${SLURM_ARRAY_TASK_ID:?submit this script with sbatch --array}\"\n"
          "exec " +
-         shell_quote(p.binary) + " run " + shell_quote(p.scenario) + " --shard \"$shard/" + std::to_string(shards) +
-         "\" --out " + shell_quote((p.out / "shards").string()) +
+         shell_quote(p.binary) + " run " + shell_quote(p.scenario) + inputs + " --shard \"$shard/" +
+         std::to_string(shards) + "\" --out " + shell_quote((p.out / "shards").string()) +
          "/\"$shard\" --threads \"${SLURM_CPUS_PER_TASK:-1}\"\n";
 }
 
@@ -122,7 +123,9 @@ std::string sbatch(const std::vector<std::string>& arguments) {
 }
 
 void submit(const SlurmOptions& o) {
-  const Scenario scenario = parse_scenario(read_json_file(o.scenario), o.scenario);
+  // The scenario with its inputs in place, as each shard will read it: a bad input is refused here,
+  // before anything is submitted.
+  const Scenario scenario = load_scenario(o.scenario, o.inputs);
   const long cells = static_cast<long>(scenario.grid.size()) * scenario.seed_count;
   if (o.shards > cells) {
     throw std::invalid_argument("--shards " + std::to_string(o.shards) + ": study " + scenario.name + " has " +
@@ -132,7 +135,7 @@ void submit(const SlurmOptions& o) {
                          fs::absolute(o.out).lexically_normal(), scenario.name};
   const std::string array_path = (paths.slurm_dir() / (paths.name + ".array.sh")).string();
   const std::string merge_path = (paths.slurm_dir() / (paths.name + ".merge.sh")).string();
-  write_file_atomically(array_path, array_script(paths, o.shards));
+  write_file_atomically(array_path, array_script(paths, o.shards, run_arguments(o.inputs)));
   write_file_atomically(merge_path, merge_script(paths));
 
   const std::string tasks = o.tasks.empty() ? "0-" + std::to_string(o.shards - 1) : o.tasks;
@@ -170,6 +173,7 @@ void add_slurm_commands(CLI::App& app) {
       ->check(CLI::Range(1, 1000000));
   slurm->add_option("--out", o->out, "output directory on storage every node sees")->required();
   slurm->add_option("--tasks", o->tasks, "submit only these array tasks, e.g. 1,4-5 (default: all)");
+  add_scenario_input_options(*slurm, o->inputs);
   slurm->add_option("sbatch_options", o->sbatch_options, "after --: options for sbatch, e.g. -- --time=1:00:00");
   slurm->callback([o] { submit(*o); });
 }

@@ -17,6 +17,7 @@
 #include "bench/io/trace_csv.h"
 #include "bench/study/case_spec.h"
 #include "bench/study/cell_files.h"
+#include "bench/study/merged_traces.h"
 #include "bench/study/result_table.h"
 #include "bench/study/study_limits.h"
 
@@ -213,7 +214,7 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   return outcome;
 }
 
-void merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path) {
+int merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path) {
   if (study_dirs.empty()) throw std::invalid_argument("merge: name at least one shard directory");
   const std::string started = utc_now();
   nlohmann::json source;
@@ -235,8 +236,11 @@ void merge_studies(const std::vector<std::string>& study_dirs, const std::string
     for (CellOnDisk& c : read_cells(d, s)) found.push_back(std::move(c));
   }
   const std::vector<CellResult> cells = join_cells(std::move(found));
+  // The traces first: a merged table has its traces beside it.
+  const int traces = gather_traces(study_dirs, s, (fs::path(out_path).parent_path() / "traces").string());
   const nlohmann::json run_info = {{"merged_from", study_dirs}, {"started", started}, {"finished", utc_now()}};
   write_file_atomically(out_path, build_table(s, cells, run_info).dump(2) + "\n");
+  return traces;
 }
 
 }  // namespace stobench

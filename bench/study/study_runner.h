@@ -56,7 +56,8 @@ struct StudyOutcome {
 StudyOutcome run_study(const Scenario& scenario, const StudyOptions& options);
 
 /// Joins shard directories of one study into a table at out_path (errors if they are of different
-/// studies or cells are missing).
-void merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path);
+/// studies or cells are missing), with the shards' traces in traces/ beside it (bench/study/merged_traces.h);
+/// returns the number of traced cells gathered.
+int merge_studies(const std::vector<std::string>& study_dirs, const std::string& out_path);
 
 }  // namespace stobench

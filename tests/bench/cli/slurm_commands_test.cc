@@ -86,7 +86,9 @@ TEST(SlurmCommand, SubmitsTheArrayThenAMergeThatDependsOnIt) {
 
 TEST(SlurmCommand, ItsScriptsRunFromAnotherDirectoryAndMergeIntoTheSingleMachineTable) {
   const fs::path base = fake_slurm("scripts");
-  ASSERT_EQ(submit(base, "--shards 3").exit_code, 0);
+  // The inputs of run go to every shard: here the traced cells and their stride.
+  const std::string traces = " --traces g0_r0,g1_r2 --trace-stride 5";
+  ASSERT_EQ(submit(base, "--shards 3" + traces).exit_code, 0);
   // As Slurm does: a copy of each script in a spool directory, run from there.
   const fs::path spool = base / "spool";
   fs::create_directories(spool);
@@ -104,13 +106,20 @@ TEST(SlurmCommand, ItsScriptsRunFromAnotherDirectoryAndMergeIntoTheSingleMachine
 
   const fs::path single = base / "single";
   ASSERT_EQ(testing::run_command(std::string(STOBENCH_BINARY) + " run " + shell_quote(kScenario) + " --out " +
-                                 shell_quote(single.string()) + " --quiet")
+                                 shell_quote(single.string()) + " --quiet" + traces)
                 .exit_code,
             0);
   const fs::path table = base / "out" / kStudy / "table.json";
   EXPECT_EQ(load_table(table.string()).at("rows").dump(),
             load_table((single / kStudy / "table.json").string()).at("rows").dump());
   EXPECT_EQ(read_text(base / "out" / kStudy / "table.md"), table_markdown(load_table(table.string())));
+  EXPECT_TRUE(has(merged.output, "gathered the traces of 2 cell(s) in " + (base / "out" / kStudy / "traces").string()))
+      << merged.output;
+  for (const std::string cell : {"g0_r0.csv", "g1_r2.csv"}) {
+    const std::string trace = read_text(base / "out" / kStudy / "traces" / cell);
+    EXPECT_FALSE(trace.empty()) << cell;
+    EXPECT_EQ(trace, read_text(single / kStudy / "traces" / cell)) << cell;
+  }
   fs::remove_all(base);
 }
 
@@ -133,6 +142,15 @@ TEST(SlurmCommand, TasksOutsideTheShardsAreRefusedBeforeAnythingIsSubmitted) {
   }
   EXPECT_FALSE(fs::exists(base / "sbatch.log"));
   ASSERT_EQ(submit(base, "--shards 3 --tasks 0-2:2%1").exit_code, 0);  // a step and a limit are Slurm's too
+  fs::remove_all(base);
+}
+
+TEST(SlurmCommand, ABadInputOfTheScenarioIsRefusedBeforeAnythingIsSubmitted) {
+  const fs::path base = fake_slurm("bad_traces");
+  const testing::CommandResult r = submit(base, "--shards 3 --traces g0_r3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "--traces")) << r.output;
+  EXPECT_FALSE(fs::exists(base / "sbatch.log"));
   fs::remove_all(base);
 }
 
