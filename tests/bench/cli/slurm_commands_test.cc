@@ -145,20 +145,15 @@ TEST(SlurmCommand, TasksOutsideTheShardsAreRefusedBeforeAnythingIsSubmitted) {
   fs::remove_all(base);
 }
 
-TEST(SlurmCommand, ABadInputOfTheScenarioIsRefusedBeforeAnythingIsSubmitted) {
-  const fs::path base = fake_slurm("bad_traces");
-  const testing::CommandResult r = submit(base, "--shards 3 --traces g0_r3");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(has(r.output, "--traces")) << r.output;
-  EXPECT_FALSE(fs::exists(base / "sbatch.log"));
-  fs::remove_all(base);
-}
-
-TEST(SlurmCommand, MoreShardsThanCellsIsRefusedBeforeAnythingIsSubmitted) {
-  const fs::path base = fake_slurm("too_many");
-  const testing::CommandResult r = submit(base, "--shards 7");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(has(r.output, "--shards 7: study cluster_small_study has 6 cells; use at most 6 shards")) << r.output;
+TEST(SlurmCommand, MoreShardsThanCellsOrABadInputOfTheScenarioIsRefusedBeforeAnythingIsSubmitted) {
+  const fs::path base = fake_slurm("refused_early");
+  for (const auto& [arguments, message] :
+       {std::pair{"--shards 7", "--shards 7: study cluster_small_study has 6 cells; use at most 6 shards"},
+        std::pair{"--shards 3 --traces g0_r3", "--traces: cell g0_r3 is not in study \"cluster_small_study\""}}) {
+    const testing::CommandResult r = submit(base, arguments);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_TRUE(has(r.output, message)) << r.output;
+  }
   EXPECT_FALSE(fs::exists(base / "sbatch.log"));
   fs::remove_all(base);
 }
