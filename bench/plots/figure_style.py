@@ -124,6 +124,23 @@ def sweep_axes(table):
     return axes
 
 
+def is_categorical(values):
+    """True for a sweep axis of strings (a friction law, a discretization: docs/scenario.md)."""
+    return any(isinstance(v, str) for v in values)
+
+
+def sweep_value(name, value, unit):
+    """"NAME = VALUE UNIT" for a grid point's value of a sweep axis: a number to 3 digits, a category as named."""
+    text = value if isinstance(value, str) else f"{value:.3g}"
+    return f"{name} = {text}" + (f" {unit}" if unit else "")
+
+
+def note_none_converged(ax):
+    """A panel with nothing to draw says why in its middle."""
+    ax.text(0.5, 0.5, "no estimator converged", transform=ax.transAxes, ha="center", va="center",
+            color=REFERENCE_COLOUR)
+
+
 def position_unit(table):
     """The plant's position unit, from the scenario's "units" (docs/scenario.md); None if not given."""
     return table["scenario"].get("units", {}).get("position")

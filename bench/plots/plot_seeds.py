@@ -34,8 +34,7 @@ def per_seed(row, block):
 
 def panel_title(table, g):
     row = next(r for r in table["rows"] if r["grid_index"] == g)
-    parts = [f"{name} = {row['parameters'][path]:.3g}" + (f" {unit}" if unit else "")
-             for path, name, unit in style.sweep_axes(table)]
+    parts = [style.sweep_value(name, row["parameters"][path], unit) for path, name, unit in style.sweep_axes(table)]
     return ", ".join(parts) if parts else None
 
 
@@ -63,8 +62,13 @@ def plot_seeds(table, out):
             rows_of_panels[p].suptitle(panel_title(table, g))
         for c, (block, name, per) in enumerate(METRICS):
             ax = axes[p][c]
+            if p == len(points) - 1:
+                ax.set_xlabel(style.with_unit(name, unit and f"{unit}{per}"))
             mine = {r["estimator"]: per_seed(r, block) for r in table["rows"] if r["grid_index"] == g}
             data = [(i, mine[label], styles[label]["color"]) for i, label in enumerate(labels) if mine.get(label)]
+            if not data:
+                style.note_none_converged(ax)
+                continue
             boxes = ax.boxplot([d[1] for d in data], positions=[d[0] for d in data], vert=False, widths=0.6,
                                patch_artist=True, medianprops={"color": "black"}, flierprops={"markersize": 2})
             for box, (_, _, colour) in zip(boxes["boxes"], data):
@@ -76,8 +80,6 @@ def plot_seeds(table, out):
             else:
                 ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
             ax.grid(False, axis="y")
-            if p == len(points) - 1:
-                ax.set_xlabel(style.with_unit(name, unit and f"{unit}{per}"))
     converged = {r["estimator"] for r in rows for b, _, _ in METRICS if per_seed(r, b)}
     for row_axes in axes:
         row_axes[0].set_yticks(range(len(labels)), [label + ("" if label in converged else " (none converged)")

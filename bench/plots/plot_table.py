@@ -51,8 +51,15 @@ def sweep_layout(table):
     return axes[0], (axes[1] if len(axes) == 2 else None)
 
 
+def axis_values(table, path):
+    """The values of a sweep axis: numbers in increasing order, categories (strings: a friction law,
+    a discretization) in the order the scenario lists them, which is the rows' order."""
+    values = list(dict.fromkeys(r["parameters"][path] for r in table["rows"]))
+    return values if style.is_categorical(values) else sorted(values)
+
+
 def facet_values(table, facet):
-    return sorted({r["parameters"][facet[0]] for r in table["rows"]}) if facet else [None]
+    return axis_values(table, facet[0]) if facet else [None]
 
 
 def draw_sweep(table, panels, title, stem):
@@ -61,34 +68,44 @@ def draw_sweep(table, panels, title, stem):
     (x_path, x_name, x_unit), facet = sweep_layout(table)
     columns = facet_values(table, facet)
     styles = style.estimator_styles(table)
-    fig, axes, legend_ax = style.figure_with_legend(style.PAGE if facet or len(panels) > 1 else style.COLUMN,
+    xs = axis_values(table, x_path)
+    # Category names need the page's width to stand side by side.
+    width = style.PAGE if facet or len(panels) > 1 or style.is_categorical(xs) else style.COLUMN
+    fig, axes, legend_ax = style.figure_with_legend(width,
                                                     1.9 * (len(panels) if facet else 1) + 0.9,
                                                     len(panels) if facet else 1,
                                                     len(columns) if facet else len(panels))
     grid = axes if facet else axes.T  # grid[panel][column]
-    xs = [r["parameters"][x_path] for r in table["rows"]]
+    # A categorical axis puts its categories at 0, 1, 2, ... in the scenario's order, named by ticks.
+    x_of = {v: i for i, v in enumerate(xs)}.__getitem__ if style.is_categorical(xs) else (lambda v: v)
     for p, (y_label, get, log_y) in enumerate(panels):
         for c, facet_value in enumerate(columns):
             ax = grid[p][c]
+            drawn = []
             for label, kw in styles.items():
                 mine = sorted((r for r in table["rows"] if r["estimator"] == label and
                                (facet is None or r["parameters"][facet[0]] == facet_value)),
-                              key=lambda r: r["parameters"][x_path])
-                x = [r["parameters"][x_path] for r in mine]
+                              key=lambda r: x_of(r["parameters"][x_path]))
+                x = [x_of(r["parameters"][x_path]) for r in mine]
                 med, lo, hi = zip(*(get(r) for r in mine))
+                drawn += style.finite(med)
                 ax.plot(x, med, label=label, **kw)
                 ax.fill_between(x, lo, hi, color=kw["color"], alpha=0.12, linewidth=0)
-            if style.spans_decades(xs):
+            if style.is_categorical(xs):
+                ax.set_xticks(range(len(xs)), xs)
+            elif style.spans_decades(xs):
                 ax.set_xscale("log")
-            if log_y:
+            if not drawn:
+                style.note_none_converged(ax)
+            elif log_y:
                 ax.set_yscale("log")
             if facet:
-                ax.set_title(f"{facet[1]} = {facet_value:g}" + (f" {facet[2]}" if facet[2] else ""))
+                ax.set_title(style.sweep_value(facet[1], facet_value, facet[2]))
             if c == 0:
                 ax.set_ylabel(y_label)
             if p == len(panels) - 1 or not facet:
                 ax.set_xlabel(style.with_unit(x_name, x_unit))
-    style.legend_below(legend_ax, grid[0][0])
+    style.legend_below(legend_ax, grid[0][0], columns=5 if width == style.PAGE else 3)
     fig.suptitle(title)
     return style.save(fig, stem)
 
@@ -124,9 +141,9 @@ def convergence_times(row):
 def plot_convergence(table, out):
     rows = table["rows"]
     times = [t for r in rows for t in style.finite(convergence_times(r))]
-    band = table["scenario"].get("metrics", {}).get("velocity_band")
+    bands = {r["velocity_band"] for r in rows}  # the bands the rows were judged by, the default one too
     unit = style.position_unit(table)
-    band = f"{band:g} {unit}/s" if unit else f"{band:g}"
+    band = (f"{bands.pop():g}" + (f" {unit}/s" if unit else "")) if len(bands) == 1 else "its grid point"
     if times and max(times) == 0 and all(r["converged_fraction"] == 1 for r in rows):
         raise style.NotDrawn("every estimator converged at t = 0 in every run (its velocity error started inside "
                        f"the band of {band}): convergence times do not separate the estimators here")

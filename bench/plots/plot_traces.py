@@ -122,8 +122,7 @@ def plot_trace(table, path, out):
         ax.tick_params(labelbottom=False)
     e1_ax.set_xlabel("t [s]")
     style.legend_below(legend_ax, v_ax, columns=5)
-    point = ", ".join(f"{name} = {about['parameters'][p]:.3g}" + (f" {u}" if u else "")
-                      for p, name, u in style.sweep_axes(table))
+    point = ", ".join(style.sweep_value(name, about["parameters"][p], u) for p, name, u in style.sweep_axes(table))
     where = f"grid point {g}: {point}" if point else "no sweep"
     fig.suptitle(f"{table['study']}: estimates and errors against time\n{where}; replicate {r}")
     png = style.save(fig, out / f"{table['study']}_trace_g{g}_r{r}")

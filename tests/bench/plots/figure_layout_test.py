@@ -239,6 +239,25 @@ def synthetic_trace(table, directory, exact=False):
     return directory
 
 
+FRICTION_LAWS = ["stribeck", "coulomb_viscous", "lugre"]  # a categorical axis, not in alphabetical order
+
+
+def categorical_table(base):
+    """The first three grid points of the noise study as a categorical sweep over friction laws, with
+    no position error converged anywhere (a panel with nothing to draw)."""
+    table = copy.deepcopy(base)
+    table["study"] = "synthetic_categorical"
+    table["scenario"]["sweep"] = {"plant.friction.law": {"values": FRICTION_LAWS, "label": "friction law"}}
+    rows = [copy.deepcopy(r) for r in base["rows"] if r["grid_index"] < len(FRICTION_LAWS)]
+    for r in rows:
+        r["parameters"] = {"plant.friction.law": FRICTION_LAWS[r["grid_index"]]}
+        s = r["position"]["rms_after_convergence"]
+        s.update(median=None, q05=None, q95=None)
+        s["values"] = [None] * len(s.get("values", []))
+    table["rows"] = rows
+    return table
+
+
 def main():
     started = time.monotonic()
     check_the_checker()
@@ -267,6 +286,9 @@ def main():
         if not published_values:  # results/ from before tables listed per-seed values
             tables["synthetic_two_parameters"] = with_per_seed_values(tables["synthetic_two_parameters"], 0.2)
         tables["synthetic_converged_at_once"] = with_per_seed_values(converged_at_once_table(noise), 0.0)
+        tables["synthetic_categorical"] = with_per_seed_values(categorical_table(noise), 0.2)
+        expect(plot_table.axis_values(tables["synthetic_categorical"], "plant.friction.law") == FRICTION_LAWS,
+               "a categorical axis out of the scenario's order")
         traces = {name: results / "studies" / name / "traces" for name in tables}
         if not any(d.is_dir() for d in traces.values()):  # results/ from before studies kept traces
             traces["synthetic_two_parameters"] = synthetic_trace(tables["synthetic_two_parameters"], work / "traces")
@@ -304,6 +326,9 @@ def main():
                "a trace whose estimates are the truth got a figure")
         two = "synthetic_two_parameters"
         expect((work / "studies" / two / f"{two}_convergence.png").exists(), f"{two}: no faceted convergence figure")
+        for figure in ("errors", "convergence", "seeds"):
+            expect((work / "studies" / "synthetic_categorical" / f"synthetic_categorical_{figure}.png").exists(),
+                   f"a categorical sweep: no {figure} figure")
         once = (work / "studies" / "synthetic_converged_at_once" / "figures.md").read_text()
         expect("no convergence figure: every estimator converged at t = 0" in once,
                f"a study converged at once: figures.md does not say why there is no convergence figure:\n{once}")
