@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/cli/commands.h"
+#include "bench/io/provenance.h"
 
 namespace {
 
@@ -23,6 +24,9 @@ std::string command_name(const CLI::App& app) {
 int main(int argc, char** argv) {
   CLI::App app{"stobench: velocity observers for mechanical systems with friction"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("stobench ") + stobench::build_version() + " (commit " +
+                                        stobench::build_git_commit() + ", " + stobench::build_type() + ", " +
+                                        stobench::build_compiler() + ")");
   stobench::add_paper_commands(app);
   stobench::add_run_commands(app);
   stobench::add_validate_commands(app);
@@ -52,6 +56,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

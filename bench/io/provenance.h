@@ -10,6 +10,7 @@ namespace stobench {
 /// Version of the layout of stobench's result files; bumped on any incompatible change.
 inline constexpr int kResultsSchemaVersion = 1;
 
+const char* build_version();     ///< the project's version, project(VERSION) of CMakeLists.txt
 const char* build_git_commit();  ///< generated at build time (cmake/write_git_commit.cmake)
 const char* build_compiler();    ///< compiler id and version
 const char* build_flags();       ///< the C++ flags of the build type used

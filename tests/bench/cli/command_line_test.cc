@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "bench/io/provenance.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -59,6 +60,14 @@ TEST(CommandLine, ShardMustBeIOfN) {
       std::string(STOBENCH_BINARY) + " run " + testing::shell_quote(kScenario) + " --shard 3/2 --out /tmp/never");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--shard expects i/N"), std::string::npos) << r.output;
+}
+
+TEST(CommandLine, VersionNamesTheProjectVersionAndTheCommit) {
+  const testing::CommandResult r = testing::run_command(std::string(STOBENCH_BINARY) + " --version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.rfind(std::string("stobench ") + build_version() + " (commit " + build_git_commit() + ", ", 0), 0u)
+      << r.output;
+  EXPECT_NE(std::string(build_version()), "");
 }
 
 TEST(CommandLine, HelpExitsZero) {
