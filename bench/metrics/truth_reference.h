@@ -1,7 +1,8 @@
 #pragma once
-// What the metrics of a run derive from the truth alone, computed once per cell and shared by the
-// metrics of all its estimators (bench/study/cell_runner.cc): the sample times and the divergence
-// limit (bench/metrics/divergence.h).
+// What the metrics of a run derive from the truth alone, shared by the metrics of all its
+// estimators (bench/study/cell_runner.cc): the sample times and the divergence limit
+// (bench/metrics/divergence.h). Computed once per grid point when its replicates share the truth
+// (bench/study/cell_workspace.h, TruthCache), else once per cell.
 
 #include <cstddef>
 #include <vector>

@@ -145,6 +145,15 @@ const TruthReference& truth_reference_of(const std::vector<Sample<N>>& samples, 
   return into;
 }
 
+/// The truth of a grid point that its replicates share (TruthCache), with what their metrics take
+/// from it: the sample times are the grid point's whatever the seed, so it is computed once per
+/// grid point, not once per cell.
+template <int N>
+struct GridTruth {
+  SampledRun<N> run;
+  TruthReference reference;
+};
+
 /// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
 /// estimators' model only, not on the plant, so the plants of one model family
 /// (bench/registry/plant_registry.h) share its instantiations.
@@ -193,23 +202,26 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
   TypedBuffers<N>& buffers = workspace.buffers<TypedBuffers<N>>();
   std::optional<TrueStateRun<N>> shared;
   std::optional<SampledRun<N>> own_run;
-  std::shared_ptr<const SampledRun<N>> grid_run;
+  std::shared_ptr<const GridTruth<N>> grid_truth;
   if (c.feedback == ControllerFeedback::kTrueState) {
     if (truth_cache && sampling.sensor.jitter_fraction == 0.0) {
       // Without jitter the seed drives only the sensor (the input disturbance is deterministic),
       // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
       // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
       // the samples simulate_sampled would give with this seed.
-      grid_run = truth_cache->get<SampledRun<N>>(
-          grid_index, [&] { return simulate_sampled(plant, controller, x0, sampling, stop); });
+      grid_truth = truth_cache->get<GridTruth<N>>(grid_index, [&] {
+        GridTruth<N> g{simulate_sampled(plant, controller, x0, sampling, stop), {}};
+        truth_reference_of<N>(g.run.samples, g.run.truth, g.reference);
+        return g;
+      });
+      const SampledRun<N>& grid_run = grid_truth->run;
       Sensor<N> sensor(sampling.sensor);
-      buffers.samples.resize(grid_run->samples.size());
-      for (std::size_t k = 0; k < grid_run->samples.size(); ++k) {
-        const Sample<N>& s = grid_run->samples[k];
-        buffers.samples[k] = {s.t, sensor.measure(grid_run->sample_instants[k], grid_run->truth[k].q), s.u};
+      buffers.samples.resize(grid_run.samples.size());
+      for (std::size_t k = 0; k < grid_run.samples.size(); ++k) {
+        const Sample<N>& s = grid_run.samples[k];
+        buffers.samples[k] = {s.t, sensor.measure(grid_run.sample_instants[k], grid_run.truth[k].q), s.u};
       }
-      shared = TrueStateRun<N>{&buffers.samples, &grid_run->truth,
-                               &truth_reference_of<N>(buffers.samples, grid_run->truth, buffers.reference)};
+      shared = TrueStateRun<N>{&buffers.samples, &grid_run.truth, &grid_truth->reference};
     } else {
       own_run = simulate_sampled(plant, controller, x0, sampling, stop);
       shared = TrueStateRun<N>{&own_run->samples, &own_run->truth,

@@ -1,12 +1,13 @@
 #pragma once
 // What the cells of a study can reuse instead of rebuilding (bench/study/cell_runner.h, run_cell):
-//  - TruthCache: the truth trajectory of a grid point, shared by its replicates when it does not
-//    depend on the cell's seed (controller fed the true state, no sampling jitter: the seed then
+//  - TruthCache: the truth trajectory of a grid point and what the metrics take from it
+//    (bench/metrics/truth_reference.h), shared by its replicates when it does not depend on the
+//    cell's seed (controller fed the true state, no sampling jitter: the seed then
 //    drives only the sensor noise, which is applied to the shared truth per cell). Thread-safe:
 //    the first cell of a grid point simulates it, the others wait for it and read it.
 //  - CellWorkspace: one worker thread's buffers (samples, estimates, what the metrics take from
-//    the truth, error signals), kept from cell to cell. Each is several megabytes for a long run, above glibc's mmap
-//    threshold, so a fresh vector per cell is a fresh mapping, page-faulted in and zeroed every time.
+//    a truth of the cell's own, error signals), kept from cell to cell. Each is several megabytes for a long run, above
+//    glibc's mmap threshold, so a fresh vector per cell is a fresh mapping, page-faulted in and zeroed every time.
 // Neither changes a result: a cell computes the same numbers with or without them.
 
 #include <any>
