@@ -173,6 +173,20 @@ TEST(BenchReport, AStudyCellsFloorIsTheSumOfItsRowsPerRepetition) {
   EXPECT_NE(render_benchmark_report(in).find("| 2.50 | 2.00–3.00 | 2 | ≤ 1.30 | **no** |"), std::string::npos);
 }
 
+TEST(BenchReport, ReplicateBatchingIsARatioPerRepetitionWithNoTarget) {
+  // Batched at 50 and 60 ns per replicate-step against separate at 100 and 80: 0.5 and 0.75.
+  nlohmann::json benchmarks = nlohmann::json::array();
+  add(benchmarks, "ReplicateBatching/ekf_batched_K4", {50.0, 60.0}, "", 4);
+  add(benchmarks, "ReplicateBatching/ekf_separate_K4", {100.0, 80.0}, "", 4);
+  const BenchReportInputs in = inputs_of(benchmarks);
+  const PerformanceTarget t = target(evaluate_targets(in), "replicate batching, EKF, K = 4 replicates");
+  EXPECT_DOUBLE_EQ(t.value.median, 0.625);
+  EXPECT_DOUBLE_EQ(t.value.min, 0.5);
+  EXPECT_DOUBLE_EQ(t.value.max, 0.75);
+  EXPECT_FALSE(std::isfinite(t.limit));
+  EXPECT_NE(render_benchmark_report(in).find("| 0.62 | 0.50–0.75 | 2 | — | no target |"), std::string::npos);
+}
+
 TEST(BenchReport, PerCoordinateTargetDividesTheRowsOfTheSameRepetition) {
   // n = 12 at 48 and 96 ns against n = 1 at 10 and 40: per coordinate 0.4 and 0.2, median 0.3.
   nlohmann::json benchmarks = nlohmann::json::array();
