@@ -3,7 +3,9 @@
 // minimal loop on plain doubles (no Eigen, no options, no discretization switch), so that the
 // ratio estimator / floor measures what the library's abstractions cost. Each floor is a
 // benchmark reference only; tests/bench/timing/step_floors_test.cc checks that it computes what the estimator
-// computes (bit for bit where the operations are the same).
+// computes (bit for bit where the operations are the same). A floor's step() is __restrict__ (a
+// GNU qualifier on `this`): the sample it reads is never part of the floor, so its loops need no
+// run-time alias checks (step_floors_linear.h's floors are written the same way).
 //
 // The model is the paper's pendulum per coordinate (bench/timing/decoupled_pendulum_model.h):
 //   f_j = (u_j − (M g L/2) sin q_j − Vs q̇_j) / J.
@@ -100,20 +102,28 @@ class SuperTwistingExplicitFloor : public SuperTwistingFloorState<N, kWithModel>
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) {
+  void step(const Sample<N>& s) __restrict__ {
     const SuperTwistingFloorGains& g = this->g_;
+    // The increment computed at t_{k-1} takes x̂ to t_k; then (9) at t_k:
+    //   x̂1 += δ (x̂2 + λ |e|^{1/2} sign e),  x̂2 += δ (f + α sign e).
+    // The model term in a loop of its own, which vectorizes (not unrolled first: at n = 2, once the
+    // step is inlined in a loop over samples, g++ would unroll it and leave it scalar); the square
+    // root keeps the second one scalar (std::sqrt sets errno on a negative argument, a branch the
+    // vectorizer refuses).
+    double z2[N], phi[N];
+#pragma GCC unroll 1
     for (int j = 0; j < N; ++j) {
-      // The increment computed at t_{k-1} takes x̂ to t_k; then (9) at t_k:
-      //   x̂1 += δ (x̂2 + λ |e|^{1/2} sign e),  x̂2 += δ (f + α sign e).
+      z2[j] = this->z2_[j] + this->dz2_[j];
+      phi[j] = this->f(s.y[j], z2[j], s.u[j]);
+    }
+    for (int j = 0; j < N; ++j) {
       const double z1 = this->z1_[j] + this->dz1_[j];
-      const double z2 = this->z2_[j] + this->dz2_[j];
-      const double phi = this->f(s.y[j], z2, s.u[j]);
       const double e = s.y[j] - z1;
       const double sg = Base::sign(e);
       this->z1_[j] = z1;
-      this->z2_[j] = z2;
-      this->dz1_[j] = g.delta * (z2 + g.lambda * std::sqrt(std::abs(e)) * sg);
-      this->dz2_[j] = g.delta * (phi + g.alpha * sg);
+      this->z2_[j] = z2[j];
+      this->dz1_[j] = g.delta * (z2[j] + g.lambda * std::sqrt(std::abs(e)) * sg);
+      this->dz2_[j] = g.delta * (phi[j] + g.alpha * sg);
       this->filter(j, g.alpha * sg);
     }
   }
@@ -127,16 +137,18 @@ class SuperTwistingSemiImplicitFloor : public SuperTwistingFloorState<N> {
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) {
-    for (int j = 0; j < N; ++j) {
-      if (this->stepped_) {
+  void step(const Sample<N>& s) __restrict__ {
+    // The landing branches; the model term, in a loop of its own (not unrolled first), vectorizes.
+    if (this->stepped_) {
+      for (int j = 0; j < N; ++j) {
         const typename Base::Landing next = this->land(j, s.y[j], this->phi_[j]);
         this->z1_[j] = next.z1;
         this->z2_[j] = next.z2;
         this->filter(j, next.injection);
       }
-      this->phi_[j] = this->f(s.y[j], this->z2_[j], s.u[j]);
     }
+#pragma GCC unroll 1
+    for (int j = 0; j < N; ++j) this->phi_[j] = this->f(s.y[j], this->z2_[j], s.u[j]);
     this->stepped_ = true;
   }
 };
@@ -150,27 +162,36 @@ class SuperTwistingImplicitFloor : public SuperTwistingFloorState<N> {
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) {
+  void step(const Sample<N>& s) __restrict__ {
     if (this->stepped_) {
-      typename Base::Landing next[N];
-      double torque[N];
+      // Structure of arrays, and each iteration's model term in a loop of its own, which
+      // vectorizes; the landing (a branch, a square root) stays scalar.
+      double torque[N], previous[N], phi[N], z1[N], z2[N], injection[N];
+#pragma GCC unroll 1
       for (int j = 0; j < N; ++j) {
         torque[j] = this->torque(s.y[j], this->u_[j]);
-        next[j] = this->land(j, s.y[j], this->f_from_torque(torque[j], this->z2_[j]));
+        previous[j] = this->z2_[j];
       }
-      for (int iteration = 1; iteration <= 50; ++iteration) {
-        bool converged = true;
+      // Iteration 0 lands from x̂2(t_k); 1 to 50 from the previous landing, until two agree.
+      for (int iteration = 0;; ++iteration) {
+#pragma GCC unroll 1
+        for (int j = 0; j < N; ++j) phi[j] = this->f_from_torque(torque[j], previous[j]);
         for (int j = 0; j < N; ++j) {
-          const typename Base::Landing again = this->land(j, s.y[j], this->f_from_torque(torque[j], next[j].z2));
-          converged &= std::abs(again.z2 - next[j].z2) <= 1e-14 * (1.0 + std::abs(again.z2));
-          next[j] = again;
+          const typename Base::Landing next = this->land(j, s.y[j], phi[j]);
+          z1[j] = next.z1;
+          z2[j] = next.z2;
+          injection[j] = next.injection;
         }
+        if (iteration == 50) break;
+        bool converged = iteration > 0;
+        for (int j = 0; j < N; ++j) converged &= std::abs(z2[j] - previous[j]) <= 1e-14 * (1.0 + std::abs(z2[j]));
         if (converged) break;
+        for (int j = 0; j < N; ++j) previous[j] = z2[j];
       }
       for (int j = 0; j < N; ++j) {
-        this->z1_[j] = next[j].z1;
-        this->z2_[j] = next[j].z2;
-        this->filter(j, next[j].injection);
+        this->z1_[j] = z1[j];
+        this->z2_[j] = z2[j];
+        this->filter(j, injection[j]);
       }
     }
     for (int j = 0; j < N; ++j) this->u_[j] = s.u[j];

@@ -51,8 +51,11 @@ class LuenbergerFloor {
     }
   }
 
-  void step(const Sample<N>& s) {
+  void step(const Sample<N>& s) __restrict__ {
     const double half_delta2 = 0.5 * delta_ * delta_;
+    // Not unrolled first, so that it vectorizes at n = 2 too (see SuperTwistingExplicitFloor in
+    // bench/timing/step_floors.h).
+#pragma GCC unroll 1
     for (int j = 0; j < N; ++j) {
       const double e = s.y[j] - prior_q_[j];
       q_[j] = prior_q_[j] + l1_[j] * e;
@@ -105,14 +108,17 @@ class HighGainFloor {
     has_step_ = false;
   }
 
-  void step(const Sample<N>& s) {
-    for (int j = 0; j < N; ++j) {
-      if (has_step_) {
+  void step(const Sample<N>& s) __restrict__ {
+    if (has_step_) {
+      for (int j = 0; j < N; ++j) {
         const double b0 = r0_[j] + h_ * s.y[j] * l1_[j];
         const double b1 = r1_[j] + h_ * s.y[j] * l2_[j];
         q_[j] = inv_[j][0] * b0 + inv_[j][1] * b1;
         qdot_[j] = inv_[j][2] * b0 + inv_[j][3] * b1;
       }
+    }
+#pragma GCC unroll 1
+    for (int j = 0; j < N; ++j) {
       const double f = model_.f(s.y[j], qdot_[j], s.u[j]);
       r0_[j] = (1.0 - h_ * l1_[j]) * q_[j] + h_ * qdot_[j] + h_ * l1_[j] * s.y[j];
       r1_[j] = -h_ * l2_[j] * q_[j] + qdot_[j] + delta_ * f + h_ * l2_[j] * s.y[j];
