@@ -135,7 +135,10 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     return estimate_;
   }
 
-  void propagate(const V& u) noexcept {
+  /// Flattened (everything it calls inlined, the model's acceleration included): RK4 evaluates
+  /// the model four times on dual numbers, and out of line each evaluation recomputes the
+  /// model's constants (1/J, the smoothed sign's 1/w) and spills around the sine.
+  [[gnu::flatten]] void propagate(const V& u) noexcept {
     // x⁻ = φ(x⁺, u), F = ∂φ/∂x by forward-mode autodiff. A block's entries are seeded with the
     // block's directions; the blocks of a decoupled model share them (its coordinate j's
     // derivatives depend on coordinate j's entries only), so the dual numbers are as wide as one
@@ -215,10 +218,13 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     for (int i = 0; i < kBlockMeasurements; ++i) innovation[i] = y[b + i] - x_[state_index(b, i)];
     const Vec<kBlockDim> correction = k * innovation;
     for (int l = 0; l < kBlockDim; ++l) x_[state_index(b, l)] += correction[l];
-    // Joseph form: P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ
+    // Joseph form: P⁺ = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ, with K R Kᵀ evaluated first: a sum of
+    // two triple products is assigned by an out-of-line Eigen routine, a triple product plus a
+    // matrix (as in propagate) inline.
     Block i_kh = Block::Identity();
     i_kh.template leftCols<kBlockMeasurements>() -= k;
-    p = i_kh * p * i_kh.transpose() + k * r.asDiagonal() * k.transpose();
+    const Block krk = k * r.asDiagonal() * k.transpose();
+    p = i_kh * p * i_kh.transpose() + krk;
     p = 0.5 * (p + p.transpose()).eval();
   }
 

@@ -36,9 +36,9 @@ struct SignFunction {
     using std::tanh;
     switch (kind) {
       case Kind::kTanh:
-        return tanh(v / T(width));
+        return tanh(v / width);  // T divided by a double: no zero tangent
       case Kind::kRational:
-        return v / sqrt(v * v + T(width * width));
+        return v / sqrt(v * v + width * width);
       case Kind::kExact:
         break;
     }

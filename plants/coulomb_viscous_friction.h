@@ -28,12 +28,12 @@ struct BasicCoulombViscousFriction {
 
   template <typename V>
   V viscous_force(const V& v) const {
-    return V(viscous) * v;
+    return viscous * v;  // P times V: a constant parameter adds no zero tangent
   }
 
   template <typename V>
   V dry_force(const V& v, const SignFunction& sgn = {}) const {
-    return V(coulomb) * sgn(v);
+    return coulomb * sgn(v);
   }
 
   template <typename V>

@@ -53,7 +53,13 @@ class PlantNominalModel {
       if (terms_.dry_friction)
         generalized_force[j] -= friction_of(plant_, j).dry_force(qdot[j], terms_.dry_friction_sign);
     }
-    return solve_inertia<kDim, T>(mass_matrix(plant_, q), generalized_force);
+    if constexpr (SingleJointPlant<Plant>) {
+      // M = J, a constant: divided as a double, so a dual number's tangent is not divided by a
+      // dual J with a zero tangent (the same result, without the zero terms).
+      return Vec<1, T>(generalized_force[0] / (plant_.*Plant::kInertia));
+    } else {
+      return solve_inertia<kDim, T>(mass_matrix(plant_, q), generalized_force);
+    }
   }
 
   const Plant& plant() const { return plant_; }

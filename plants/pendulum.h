@@ -36,7 +36,7 @@ struct Pendulum {
 
   template <typename T>
   Vec<1, T> gravity_forces(const Vec<1, T>& q) const {
-    return Vec<1, T>(T(0.5 * mass * gravity * length) * portable_sin(q[0]));
+    return Vec<1, T>((0.5 * mass * gravity * length) * portable_sin(q[0]));  // double times T: no zero tangent
   }
 
   /// Mass, length, inertia and friction levels multiplied by factor (model mismatch); g is kept.
