@@ -114,6 +114,11 @@ std::vector<RatioTarget> ratio_targets() {
       {"EKF step, n = 1 (paper's model), / hand-written scalar EKF", "StepCost/ekf_paper_n1", {}, 1.0, 1.2});
   targets.push_back({"EKF step, n = 1, / hand-written scalar EKF", "StepCost/ekf_n1", {}, 1.0, 1.2});
   targets.push_back({"EKF step, n = 12, / n hand-written scalar EKFs", "StepCost/ekf_n12", {}, 1.0, 1.5});
+  targets.push_back({"friction-augmented EKF step, n = 1 (paper's model), / hand-written scalar 3-state EKF",
+                     "StepCost/ekf_friction_paper_n1",
+                     {},
+                     1.0,
+                     1.2});
   for (const std::string d : discretizations) {
     targets.push_back({"super-twisting run (truth + sampling + observer), " + d + ", / floor loop with the same plant",
                        "Simulation/sto_" + d,

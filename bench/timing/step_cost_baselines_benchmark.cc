@@ -3,8 +3,8 @@
 // bench/timing/step_floors.h), for n = 1, 2, 6, 12, each tuned by its rule for the paper's example
 // (bench/timing/step_cost_estimators.h). The *_paper_n1 rows run the model-based baselines on the
 // paper's observer model (PlantNominalModel<Pendulum>), the model a study of the example runs,
-// against the same n = 1 floors. ekf_friction_paper_n1, the friction-augmented EKF on that model, has
-// no floor: it is timed for the study cell's floor (bench/timing/study_cell_benchmark.cc).
+// against the same n = 1 floors; ekf_friction_paper_n1, the friction-augmented EKF on that model,
+// against its own (floor_ekf_friction_n1, bench/timing/step_floor_ekf.h).
 
 #include "bench/timing/step_cost_estimators.h"
 #include "bench/timing/step_cost_fixture.h"
@@ -57,12 +57,16 @@ STOBENCH_PAPER_BASELINE(ekf, Ekf);
 
 struct ekf_friction_paper_n1 {
   static constexpr int kDim = 1;
+  static constexpr const char* kFloor = "floor_ekf_friction_n1";
+  static auto make() { return make_paper_ekf_friction(); }
+};
+struct floor_ekf_friction_n1 {
+  static constexpr int kDim = 1;
   static constexpr const char* kFloor = "";
-  static auto make() {
-    return make_paper_tuned<ExtendedKalmanFilter<PlantNominalModel<Pendulum>, true>>("ekf_friction", paper_model());
-  }
+  static auto make() { return make_ekf_friction_floor(); }
 };
 STOBENCH_STEP_COST(ekf_friction_paper_n1, ekf_friction_paper_n1);
+STOBENCH_STEP_COST(floor_ekf_friction_n1, floor_ekf_friction_n1);
 
 }  // namespace
 }  // namespace stobench

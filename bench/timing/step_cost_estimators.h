@@ -91,4 +91,13 @@ inline PlantNominalModel<Pendulum> paper_model() {
   return PlantNominalModel<Pendulum>(Pendulum::paper(), NominalTerms{});
 }
 
+/// The friction-augmented EKF on the paper's observer model, and its floor (n = 1: the benchmark
+/// model's pendulum is the paper model's).
+inline ExtendedKalmanFilter<PlantNominalModel<Pendulum>, true> make_paper_ekf_friction() {
+  return make_paper_tuned<ExtendedKalmanFilter<PlantNominalModel<Pendulum>, true>>("ekf_friction", paper_model());
+}
+inline EkfFrictionFloor<1> make_ekf_friction_floor() {
+  return EkfFrictionFloor<1>(make_paper_ekf_friction().parameters(), PaperExampleConfig{}.delta, BenchModel<1>());
+}
+
 }  // namespace stobench

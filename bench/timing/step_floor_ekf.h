@@ -3,7 +3,8 @@
 // estimators/extended_kalman_filter.h (default configuration: state (q, q̇), no friction
 // augmentation) written by hand as n scalar 2-state filters on plain doubles, with the
 // covariance kept as its three distinct entries (a symmetric update), the RK4 transition and its
-// Jacobian propagated by hand instead of by automatic differentiation.
+// Jacobian propagated by hand instead of by automatic differentiation; and the friction-augmented
+// EKF (state (q, q̇, c)) the same way, EkfFrictionFloor below.
 //
 // For n uncoupled coordinates (bench/timing/decoupled_pendulum_model.h) with diagonal P0, R and
 // block-diagonal Q, the filter's 2n × 2n covariance stays block diagonal, so n scalar filters are
@@ -147,6 +148,162 @@ class EkfFloor {
   double r_[N], p0_[N][3] = {}, q_[N][3];
   double x_[N][2], p_[N][3];
   double q_est_[N], qdot_est_[N];
+};
+
+/// The floor of the friction-augmented EKF (ExtendedKalmanFilter<Model, true>): n scalar 3-state
+/// filters, state (q, q̇, c) with c the level of a Coulomb term the model lacks,
+///   q̇' = f(q, q̇, u) − c tanh(q̇ / w),  c' = 0 (a random walk of density q_c),
+/// the same RK4 with its Jacobian propagated by hand on the three tangent directions, the
+/// covariance kept as its six distinct entries, Joseph update with H = [1 0 0]:
+///   P⁺_ij = P_ij − k_i P_0j − k_j (P_i0 − k_i P_00) + r k_i k_j,  K = P e_0 / (P_00 + r);
+/// Q = q_v [[δ³/3, δ²/2], [δ²/2, δ]] on (q, q̇) and q_c δ on c.
+template <int N>
+class EkfFrictionFloor {
+ public:
+  static constexpr int kDim = N;
+
+  EkfFrictionFloor(const EkfParams<N>& params, double delta, const DecoupledPendulumModel<N>& m)
+      : model_(m),
+        delta_(delta),
+        inverse_inertia_(1.0 / m.inertia()),
+        inverse_width_(1.0 / params.friction_sign_width) {
+    for (int j = 0; j < N; ++j) {
+      const double qv = params.acceleration_density[j];
+      r_[j] = params.measurement_variance[j];
+      p0_[j][0] = params.initial_position_variance[j];
+      p0_[j][1] = params.initial_velocity_variance[j];
+      p0_[j][2] = params.initial_friction_variance[j];
+      q_[j][kQQ] = qv * delta * delta * delta / 3.0;
+      q_[j][kQV] = qv * delta * delta / 2.0;
+      q_[j][kVV] = qv * delta;
+      q_[j][kCC] = params.friction_walk_density[j] * delta;
+    }
+  }
+
+  void reset(const Estimate<N>& x0) {
+    for (int j = 0; j < N; ++j) {
+      x_[j][0] = x0.q[j];
+      x_[j][1] = x0.qdot[j];
+      x_[j][2] = 0.0;
+      for (double& e : p_[j]) e = 0.0;
+      p_[j][kQQ] = p0_[j][0];
+      p_[j][kVV] = p0_[j][1];
+      p_[j][kCC] = p0_[j][2];
+    }
+  }
+
+  void step(const Sample<N>& s) {
+    for (int j = 0; j < N; ++j) {
+      update(j, s.y[j]);
+      propagate(j, s.u[j]);
+    }
+  }
+
+  double q(int j) const { return q_est_[j]; }
+  double qdot(int j) const { return qdot_est_[j]; }
+  double friction_level(int j) const { return c_est_[j]; }
+
+ private:
+  // The six distinct entries of the symmetric 3 × 3 covariance, row by row of its upper triangle.
+  static constexpr int kQQ = 0, kQV = 1, kQC = 2, kVV = 3, kVC = 4, kCC = 5;
+  static constexpr int index(int i, int k) {
+    constexpr int kIndex[3][3] = {{kQQ, kQV, kQC}, {kQV, kVV, kVC}, {kQC, kVC, kCC}};
+    return kIndex[i][k];
+  }
+
+  void update(int j, double y) {
+    double* x = x_[j];
+    double* p = p_[j];
+    const double r = r_[j];
+    const double inverse_s = 1.0 / (p[kQQ] + r);
+    const double k[3] = {p[kQQ] * inverse_s, p[kQV] * inverse_s, p[kQC] * inverse_s};
+    const double e = y - x[0];
+    for (int i = 0; i < 3; ++i) x[i] += k[i] * e;
+    double updated[6];
+    for (int i = 0; i < 3; ++i) {
+      for (int l = i; l < 3; ++l) {
+        updated[index(i, l)] =
+            p[index(i, l)] - k[i] * p[index(0, l)] - k[l] * (p[index(i, 0)] - k[i] * p[kQQ]) + r * k[i] * k[l];
+      }
+    }
+    for (int m = 0; m < 6; ++m) p[m] = updated[m];
+    q_est_[j] = x[0];
+    qdot_est_[j] = x[1];
+    c_est_[j] = x[2];
+  }
+
+  /// The state derivative (q̇, f − c s, 0) at (q, v, c), s = tanh(v / w), and its Jacobian on the
+  /// tangent columns (tq, tv, tc): d(f − c s) = (−(MgL/2) cos q tq − Vs tv) / J − (c (1 − s²) tv / w + s tc).
+  struct Stage {
+    double dq, dv;
+    double dq_t[3], dv_t[3];
+  };
+
+  Stage derivative(double q, double v, double c, const double tq[3], const double tv[3], const double tc[3],
+                   double u) const {
+    const double sin_q = std::sin(q), cos_q = std::cos(q);
+    const double g = model_.gravity_torque, b = model_.viscous;
+    const double s = std::tanh(v * inverse_width_), slope = (1.0 - s * s) * inverse_width_;
+    Stage st;
+    st.dq = v;
+    st.dv = ((u - g * sin_q) - b * v) * inverse_inertia_ - c * s;
+    for (int i = 0; i < 3; ++i) {
+      st.dq_t[i] = tv[i];
+      st.dv_t[i] = (-(cos_q * tq[i]) * g - tv[i] * b) * inverse_inertia_ - (c * (slope * tv[i]) + tc[i] * s);
+    }
+    return st;
+  }
+
+  void propagate(int j, double u) {
+    double* x = x_[j];
+    const double h = delta_;
+    // RK4 on the state and on the tangent matrix ∂x/∂x0 (the identity at x); c and its tangent
+    // row do not change (c' = 0).
+    constexpr double identity[3][3] = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+    const Stage k1 = derivative(x[0], x[1], x[2], identity[0], identity[1], identity[2], u);
+    double tq[3], tv[3];
+    const auto advance = [&](const Stage& k, double step, double& q, double& v) {
+      q = x[0] + step * k.dq;
+      v = x[1] + step * k.dv;
+      for (int i = 0; i < 3; ++i) {
+        tq[i] = identity[0][i] + step * k.dq_t[i];
+        tv[i] = identity[1][i] + step * k.dv_t[i];
+      }
+    };
+    double q, v;
+    advance(k1, 0.5 * h, q, v);
+    const Stage k2 = derivative(q, v, x[2], tq, tv, identity[2], u);
+    advance(k2, 0.5 * h, q, v);
+    const Stage k3 = derivative(q, v, x[2], tq, tv, identity[2], u);
+    advance(k3, h, q, v);
+    const Stage k4 = derivative(q, v, x[2], tq, tv, identity[2], u);
+    const double w = h / 6.0;
+    x[0] += w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    x[1] += w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+    double f[3][3];
+    for (int i = 0; i < 3; ++i) {
+      f[0][i] = identity[0][i] + w * (k1.dq_t[i] + 2.0 * k2.dq_t[i] + 2.0 * k3.dq_t[i] + k4.dq_t[i]);
+      f[1][i] = identity[1][i] + w * (k1.dv_t[i] + 2.0 * k2.dv_t[i] + 2.0 * k3.dv_t[i] + k4.dv_t[i]);
+      f[2][i] = identity[2][i];
+    }
+    // P⁻ = F P Fᵀ + Q on the six distinct entries.
+    double* p = p_[j];
+    double fp[3][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int l = 0; l < 3; ++l)
+        fp[i][l] = f[i][0] * p[index(0, l)] + f[i][1] * p[index(1, l)] + f[i][2] * p[index(2, l)];
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (int l = i; l < 3; ++l)
+        p[index(i, l)] = fp[i][0] * f[l][0] + fp[i][1] * f[l][1] + fp[i][2] * f[l][2] + q_[j][index(i, l)];
+    }
+  }
+
+  PendulumFloorModel model_;
+  double delta_, inverse_inertia_, inverse_width_;
+  double r_[N], p0_[N][3] = {}, q_[N][6] = {};
+  double x_[N][3], p_[N][6];
+  double q_est_[N], qdot_est_[N], c_est_[N];
 };
 
 }  // namespace stobench

@@ -123,6 +123,15 @@ TEST(StepFloors, EkfFloorIsTheFilterToRounding) {
   expect_floor_tracks<2>(make_bench_ekf<2>(), make_ekf_floor<2>(), kRoundingTolerance, "ekf n=2");
 }
 
+// The friction-augmented floor, the same way (RK4 Jacobian by hand, six covariance entries) on
+// the paper's observer model, whose pendulum the floor's model is: the same 1e-13 margin, which a
+// wrong term of the friction's Jacobian (the 1/w of tanh(q̇/w)'s slope, the s ∂c of the product)
+// exceeds within the 4000 steps.
+TEST(StepFloors, EkfFrictionFloorIsTheFilterToRounding) {
+  constexpr double kRoundingTolerance = 1e-13;
+  expect_floor_tracks<1>(make_paper_ekf_friction(), make_ekf_friction_floor(), kRoundingTolerance, "ekf_friction n=1");
+}
+
 TEST(StepFloors, LevantFloorIsTheDifferentiatorBitForBit) {
   expect_floor_tracks<1>(make_bench_levant<1>(), make_levant_floor<1>(), 0.0, "levant n=1");
   expect_floor_tracks<6>(make_bench_levant<6>(), make_levant_floor<6>(), 0.0, "levant n=6");
