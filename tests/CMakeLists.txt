@@ -101,7 +101,7 @@ stobench_add_test(slurm_commands_test bench/cli/slurm_commands_test.cc)
 stobench_add_test(progress_bar_test bench/io/progress_bar_test.cc)
 stobench_add_test(bench_report_test bench/timing/bench_report_test.cc)
 stobench_add_test(step_floors_test bench/timing/step_floors_test.cc ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
-stobench_add_test(replicate_batch_ekf_test bench/timing/replicate_batch_ekf_test.cc
+stobench_add_test(ekf_floor_lanes_test bench/timing/ekf_floor_lanes_test.cc
                   ${PROJECT_SOURCE_DIR}/bench/timing/benchmark_inputs.cc)
 stobench_add_test(published_tables_test bench/study/published_tables_test.cc)
 stobench_add_test(run_faults_test bench/study/run_faults_test.cc)

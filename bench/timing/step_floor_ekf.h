@@ -19,10 +19,27 @@
 
 #include "bench/timing/step_floors_linear.h"
 #include "stobench/estimators/extended_kalman_filter.h"
+#include "stobench/estimators/portable_trig.h"
 
 namespace stobench {
 
-template <int N>
+/// The sine and cosine of the floors' model: glibc's, as the filter's dual numbers evaluate them.
+struct GlibcSinCos {
+  static SinCos of(double q) { return {std::sin(q), std::cos(q)}; }
+};
+
+/// portable_sincos (estimators/portable_trig.h): branch-free and inlined, so a loop over the
+/// coordinates that calls it can be vectorized (the replicate-batching benchmark).
+struct PortableSinCos {
+  [[gnu::always_inline]] static SinCos of(double q) { return portable_sincos(q); }
+};
+
+/// n scalar 2-state filters in structure-of-arrays form: one array of n doubles per state and
+/// covariance entry. The coordinates are uncoupled, so every update and then every propagation is
+/// the same math as coordinate by coordinate, in loops over the coordinates that a compiler may
+/// vectorize. The same class steps K Monte Carlo replicates of one filter together, one
+/// coordinate per replicate (bench/timing/replicate_batching_benchmark.cc, with PortableSinCos).
+template <int N, class SinCosOf = GlibcSinCos>
 class EkfFloor {
  public:
   static constexpr int kDim = N;
@@ -32,56 +49,51 @@ class EkfFloor {
     for (int j = 0; j < N; ++j) {
       const double qv = params.acceleration_density[j];
       r_[j] = params.measurement_variance[j];
-      p0_[j][0] = params.initial_position_variance[j];
-      p0_[j][2] = params.initial_velocity_variance[j];
-      q_[j][0] = qv * delta * delta * delta / 3.0;
-      q_[j][1] = qv * delta * delta / 2.0;
-      q_[j][2] = qv * delta;
+      p0_11_[j] = params.initial_position_variance[j];
+      p0_22_[j] = params.initial_velocity_variance[j];
+      q11_[j] = qv * delta * delta * delta / 3.0;
+      q12_[j] = qv * delta * delta / 2.0;
+      q22_[j] = qv * delta;
     }
   }
 
   void reset(const Estimate<N>& x0) {
     for (int j = 0; j < N; ++j) {
-      x_[j][0] = x0.q[j];
-      x_[j][1] = x0.qdot[j];
-      p_[j][0] = p0_[j][0];
-      p_[j][1] = 0.0;
-      p_[j][2] = p0_[j][2];
+      q_[j] = x0.q[j];
+      v_[j] = x0.qdot[j];
+      p11_[j] = p0_11_[j];
+      p12_[j] = 0.0;
+      p22_[j] = p0_22_[j];
     }
   }
 
   void step(const Sample<N>& s) {
-    for (int j = 0; j < N; ++j) {
-      update(j, s.y[j]);
-      propagate(j, s.u[j]);
-    }
+    for (int j = 0; j < N; ++j) update(j, s.y[j]);
+    for (int j = 0; j < N; ++j) propagate(j, s.u[j]);
   }
 
+  /// The posterior estimate of coordinate j after the last step.
   double q(int j) const { return q_est_[j]; }
   double qdot(int j) const { return qdot_est_[j]; }
-  /// The prior covariance after the last step: p11, p12, p22.
-  const double* covariance(int j) const { return p_[j]; }
 
  private:
-  void update(int j, double y) {
-    double* x = x_[j];
-    double* p = p_[j];
-    const double inverse_s = 1.0 / (p[0] + r_[j]);
-    const double k1 = p[0] * inverse_s, k2 = p[1] * inverse_s;
-    const double e = y - x[0];
-    x[0] += k1 * e;
-    x[1] += k2 * e;
+  [[gnu::always_inline]] void update(int j, double y) {
+    const double r = r_[j];
+    const double inverse_s = 1.0 / (p11_[j] + r);
+    const double k1 = p11_[j] * inverse_s, k2 = p12_[j] * inverse_s;
+    const double e = y - q_[j];
+    q_[j] += k1 * e;
+    v_[j] += k2 * e;
     // Joseph form with I − K H = [[1 − k1, 0], [−k2, 1]].
     const double a = 1.0 - k1;
-    const double r = r_[j];
-    const double p11 = a * a * p[0] + r * k1 * k1;
-    const double p12 = a * (p[1] - k2 * p[0]) + r * k1 * k2;
-    const double p22 = p[2] - 2.0 * k2 * p[1] + k2 * k2 * p[0] + r * k2 * k2;
-    p[0] = p11;
-    p[1] = p12;
-    p[2] = p22;
-    q_est_[j] = x[0];
-    qdot_est_[j] = x[1];
+    const double p11 = a * a * p11_[j] + r * k1 * k1;
+    const double p12 = a * (p12_[j] - k2 * p11_[j]) + r * k1 * k2;
+    const double p22 = p22_[j] - 2.0 * k2 * p12_[j] + k2 * k2 * p11_[j] + r * k2 * k2;
+    p11_[j] = p11;
+    p12_[j] = p12;
+    p22_[j] = p22;
+    q_est_[j] = q_[j];
+    qdot_est_[j] = v_[j];
   }
 
   /// The state derivative (q̇, f) at (q, v) and its Jacobian applied to the tangent columns
@@ -91,29 +103,29 @@ class EkfFloor {
     double dq_t[2], dv_t[2];  // its tangents, one per initial-state direction
   };
 
-  Stage derivative(double q, double v, const double tq[2], const double tv[2], double u) const {
-    const double sin_q = std::sin(q), cos_q = std::cos(q);
+  [[gnu::always_inline]] Stage derivative(double q, double v, const double tq[2], const double tv[2], double u) const {
+    const SinCos sc = SinCosOf::of(q);
     const double g = model_.gravity_torque, c = model_.viscous;
     Stage st;
     st.dq = v;
-    st.dv = ((u - g * sin_q) - c * v) * inverse_inertia_;
+    st.dv = ((u - g * sc.sin) - c * v) * inverse_inertia_;
     for (int i = 0; i < 2; ++i) {
       st.dq_t[i] = tv[i];
-      st.dv_t[i] = (-(cos_q * tq[i]) * g - tv[i] * c) * inverse_inertia_;
+      st.dv_t[i] = (-(sc.cos * tq[i]) * g - tv[i] * c) * inverse_inertia_;
     }
     return st;
   }
 
-  void propagate(int j, double u) {
-    double* x = x_[j];
+  [[gnu::always_inline]] void propagate(int j, double u) {
     const double h = delta_;
+    const double x0 = q_[j], x1 = v_[j];
     // RK4 on the state and, column by column, on the tangent matrix ∂x/∂x0 (the identity at x).
     const double t_identity_q[2] = {1.0, 0.0}, t_identity_v[2] = {0.0, 1.0};
-    const Stage k1 = derivative(x[0], x[1], t_identity_q, t_identity_v, u);
+    const Stage k1 = derivative(x0, x1, t_identity_q, t_identity_v, u);
     double tq[2], tv[2];
     const auto advance = [&](const Stage& k, double step, double& q, double& v) {
-      q = x[0] + step * k.dq;
-      v = x[1] + step * k.dv;
+      q = x0 + step * k.dq;
+      v = x1 + step * k.dv;
       for (int i = 0; i < 2; ++i) {
         tq[i] = t_identity_q[i] + step * k.dq_t[i];
         tv[i] = t_identity_v[i] + step * k.dv_t[i];
@@ -127,26 +139,26 @@ class EkfFloor {
     advance(k3, h, q, v);
     const Stage k4 = derivative(q, v, tq, tv, u);
     const double w = h / 6.0;
-    x[0] += w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-    x[1] += w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+    q_[j] = x0 + w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    v_[j] = x1 + w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
     double f[2][2];
     for (int i = 0; i < 2; ++i) {
       f[0][i] = t_identity_q[i] + w * (k1.dq_t[i] + 2.0 * k2.dq_t[i] + 2.0 * k3.dq_t[i] + k4.dq_t[i]);
       f[1][i] = t_identity_v[i] + w * (k1.dv_t[i] + 2.0 * k2.dv_t[i] + 2.0 * k3.dv_t[i] + k4.dv_t[i]);
     }
     // P⁻ = F P Fᵀ + Q on the three distinct entries.
-    double* p = p_[j];
-    const double fp00 = f[0][0] * p[0] + f[0][1] * p[1], fp01 = f[0][0] * p[1] + f[0][1] * p[2];
-    const double fp10 = f[1][0] * p[0] + f[1][1] * p[1], fp11 = f[1][0] * p[1] + f[1][1] * p[2];
-    p[0] = fp00 * f[0][0] + fp01 * f[0][1] + q_[j][0];
-    p[1] = fp00 * f[1][0] + fp01 * f[1][1] + q_[j][1];
-    p[2] = fp10 * f[1][0] + fp11 * f[1][1] + q_[j][2];
+    const double p11 = p11_[j], p12 = p12_[j], p22 = p22_[j];
+    const double fp00 = f[0][0] * p11 + f[0][1] * p12, fp01 = f[0][0] * p12 + f[0][1] * p22;
+    const double fp10 = f[1][0] * p11 + f[1][1] * p12, fp11 = f[1][0] * p12 + f[1][1] * p22;
+    p11_[j] = fp00 * f[0][0] + fp01 * f[0][1] + q11_[j];
+    p12_[j] = fp00 * f[1][0] + fp01 * f[1][1] + q12_[j];
+    p22_[j] = fp10 * f[1][0] + fp11 * f[1][1] + q22_[j];
   }
 
   PendulumFloorModel model_;
   double delta_, inverse_inertia_;
-  double r_[N], p0_[N][3] = {}, q_[N][3];
-  double x_[N][2], p_[N][3];
+  double r_[N], p0_11_[N], p0_22_[N], q11_[N], q12_[N], q22_[N];
+  double q_[N], v_[N], p11_[N], p12_[N], p22_[N];
   double q_est_[N], qdot_est_[N];
 };
 

@@ -1,8 +1,7 @@
-// The batched EKF of the replicate-batching benchmark (bench/timing/replicate_batch_ekf.h) is K
-// independent scalar EKFs: each lane computes what the scalar floor computes on that lane's
-// samples alone, and a lane's numbers do not depend on the other lanes (nor on K).
-
-#include "bench/timing/replicate_batch_ekf.h"
+// The EKF floor's coordinates as lanes (bench/timing/step_floor_ekf.h), as the replicate-batching
+// benchmark steps K Monte Carlo replicates together: each lane computes what the one-coordinate
+// floor computes on that lane's samples alone, and a lane's numbers do not depend on the other
+// lanes (nor on K).
 
 #include <gtest/gtest.h>
 
@@ -45,11 +44,9 @@ Sample<kLanes> batched_sample(const Sample<1>& s, int k) {
   return out;
 }
 
-EkfReplicateBatch<kLanes> make_batch() {
-  return EkfReplicateBatch<kLanes>(make_bench_ekf<1>().parameters(), PaperExampleConfig{}.delta, BenchModel<1>());
-}
+EkfFloor<kLanes, PortableSinCos> make_batch() { return make_ekf_floor<kLanes, PortableSinCos>(); }
 
-// The same operations as the floor except the sine (portable_sincos against glibc's sin and cos,
+// The same operations as the one-coordinate floor except the sine (portable_sincos against glibc's sin and cos,
 // both within 1 ulp), so the lanes agree with the floor to rounding: the tolerance of
 // StepFloors.EkfFloorIsTheFilterToRounding (tests/bench/timing/step_floors_test.cc), 1e-13
 // relative on q and that times the rule's bandwidth ω = 2π/(20δ) on q̇; a wrong Jacobian or
@@ -58,7 +55,7 @@ TEST(ReplicateBatchEkf, EveryLaneIsTheScalarFloorOnItsOwnSamplesToRounding) {
   constexpr double kRoundingTolerance = 1e-13;
   const double bandwidth = sampling_bandwidth(PaperExampleConfig{}.delta);
   const StepWindow<1>& window = paper_step_window<1>();
-  EkfReplicateBatch<kLanes> batch = make_batch();
+  EkfFloor<kLanes, PortableSinCos> batch = make_batch();
   std::vector<EkfFloor<1>> floors(kLanes, make_ekf_floor<1>());
   Estimate<kLanes> start;
   for (int r = 0; r < kLanes; ++r) {
@@ -83,7 +80,7 @@ TEST(ReplicateBatchEkf, EveryLaneIsTheScalarFloorOnItsOwnSamplesToRounding) {
 // contracts nothing), so K lanes are K one-lane runs bit for bit.
 TEST(ReplicateBatchEkf, FourLanesAreFourOneLaneRunsBitForBit) {
   const StepWindow<1>& window = paper_step_window<1>();
-  EkfReplicateBatch<kLanes> batch = make_batch();
+  EkfFloor<kLanes, PortableSinCos> batch = make_batch();
   Estimate<kLanes> start;
   for (int r = 0; r < kLanes; ++r) {
     start.q[r] = lane_start(window.x0, r).q[0];
@@ -99,7 +96,7 @@ TEST(ReplicateBatchEkf, FourLanesAreFourOneLaneRunsBitForBit) {
     }
   }
   for (int r = 0; r < kLanes; ++r) {
-    EkfReplicateBatch<1> one(make_bench_ekf<1>().parameters(), PaperExampleConfig{}.delta, BenchModel<1>());
+    EkfFloor<1, PortableSinCos> one = make_ekf_floor<1, PortableSinCos>();
     one.reset(lane_start(window.x0, r));
     for (int k = 0; k < kSteps; ++k) {
       one.step(lane_sample(window.samples[k], r, k));
