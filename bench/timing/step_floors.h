@@ -3,9 +3,7 @@
 // minimal loop on plain doubles (no Eigen, no options, no discretization switch), so that the
 // ratio estimator / floor measures what the library's abstractions cost. Each floor is a
 // benchmark reference only; tests/bench/timing/step_floors_test.cc checks that it computes what the estimator
-// computes (bit for bit where the operations are the same). A floor's step() is __restrict__ (a
-// GNU qualifier on `this`): the sample it reads is never part of the floor, so its loops need no
-// run-time alias checks (step_floors_linear.h's floors are written the same way).
+// computes (bit for bit where the operations are the same).
 //
 // The model is the paper's pendulum per coordinate (bench/timing/decoupled_pendulum_model.h):
 //   f_j = (u_j − (M g L/2) sin q_j − Vs q̇_j) / J.
@@ -102,7 +100,7 @@ class SuperTwistingExplicitFloor : public SuperTwistingFloorState<N, kWithModel>
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) __restrict__ {
+  void step(const Sample<N>& s) {
     const SuperTwistingFloorGains& g = this->g_;
     // The increment computed at t_{k-1} takes x̂ to t_k; then (9) at t_k:
     //   x̂1 += δ (x̂2 + λ |e|^{1/2} sign e),  x̂2 += δ (f + α sign e).
@@ -137,7 +135,7 @@ class SuperTwistingSemiImplicitFloor : public SuperTwistingFloorState<N> {
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) __restrict__ {
+  void step(const Sample<N>& s) {
     // The landing branches; the model term, in a loop of its own (not unrolled first), vectorizes.
     if (this->stepped_) {
       for (int j = 0; j < N; ++j) {
@@ -162,7 +160,7 @@ class SuperTwistingImplicitFloor : public SuperTwistingFloorState<N> {
  public:
   using Base::Base;
 
-  void step(const Sample<N>& s) __restrict__ {
+  void step(const Sample<N>& s) {
     if (this->stepped_) {
       // Structure of arrays, and each iteration's model term in a loop of its own, which
       // vectorizes; the landing (a branch, a square root) stays scalar.

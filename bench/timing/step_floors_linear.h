@@ -51,7 +51,7 @@ class LuenbergerFloor {
     }
   }
 
-  void step(const Sample<N>& s) __restrict__ {
+  void step(const Sample<N>& s) {
     const double half_delta2 = 0.5 * delta_ * delta_;
     // Not unrolled first, so that it vectorizes at n = 2 too (see SuperTwistingExplicitFloor in
     // bench/timing/step_floors.h).
@@ -108,7 +108,7 @@ class HighGainFloor {
     has_step_ = false;
   }
 
-  void step(const Sample<N>& s) __restrict__ {
+  void step(const Sample<N>& s) {
     if (has_step_) {
       for (int j = 0; j < N; ++j) {
         const double b0 = r0_[j] + h_ * s.y[j] * l1_[j];
