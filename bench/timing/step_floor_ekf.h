@@ -253,15 +253,15 @@ class EkfFrictionFloor {
 
   Stage derivative(double q, double v, double c, const double tq[3], const double tv[3], const double tc[3],
                    double u) const {
-    const double sin_q = std::sin(q), cos_q = std::cos(q);
+    const SinCos sc = GlibcSinCos::of(q);
     const double g = model_.gravity_torque, b = model_.viscous;
     const double s = std::tanh(v * inverse_width_), slope = (1.0 - s * s) * inverse_width_;
     Stage st;
     st.dq = v;
-    st.dv = ((u - g * sin_q) - b * v) * inverse_inertia_ - c * s;
+    st.dv = ((u - g * sc.sin) - b * v) * inverse_inertia_ - c * s;
     for (int i = 0; i < 3; ++i) {
       st.dq_t[i] = tv[i];
-      st.dv_t[i] = (-(cos_q * tq[i]) * g - tv[i] * b) * inverse_inertia_ - (c * (slope * tv[i]) + tc[i] * s);
+      st.dv_t[i] = (-(sc.cos * tq[i]) * g - tv[i] * b) * inverse_inertia_ - (c * (slope * tv[i]) + tc[i] * s);
     }
     return st;
   }
