@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct BadLog {
   const char* file;
   const char* where;  ///< the line and column the message must name
   const char* what;   ///< and the problem
+  /// What gtest prints for the case (ctest -N, a failure) instead of its bytes.
+  friend void PrintTo(const BadLog& c, std::ostream* os) { *os << c.file; }
 };
 
 class BadLogTest : public ::testing::TestWithParam<BadLog> {};

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 #include "bench/io/provenance.h"
@@ -14,6 +15,8 @@ namespace {
 struct BadCommandLine {
   const char* arguments;
   const char* message;  ///< a fragment the message must contain
+  /// What gtest prints for the case (ctest -N, a failure) instead of its bytes.
+  friend void PrintTo(const BadCommandLine& c, std::ostream* os) { *os << "stobench " << c.arguments; }
 };
 
 class CommandLine : public ::testing::TestWithParam<BadCommandLine> {};

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include "bench/io/json_reader.h"
@@ -25,6 +26,8 @@ struct BadCase {
   const char* file;
   const char* path;     ///< the JSON path the message must name
   const char* message;  ///< and a fragment of what it must say
+  /// What gtest prints for the case (ctest -N, a failure) instead of its bytes.
+  friend void PrintTo(const BadCase& c, std::ostream* os) { *os << c.file; }
 };
 
 class BadScenario : public ::testing::TestWithParam<BadCase> {};
