@@ -148,6 +148,18 @@ std::vector<RatioTarget> ratio_targets() {
                          kNaN});
     }
   }
+  // Our sine against the C library's (bench/timing/trig_benchmark.cc): the EKF's RK4 stages wait
+  // for each sine in turn, so its latency must not exceed glibc's; its throughput is measured.
+  targets.push_back({"portable_sincos / glibc's sin and cos, latency (a dependent chain)",
+                     "Trig/portable_sincos_latency",
+                     {"Trig/glibc_sincos_latency"},
+                     1.0,
+                     1.0});
+  targets.push_back({"portable_sincos / glibc's sin and cos, throughput (independent arguments)",
+                     "Trig/portable_sincos_throughput",
+                     {"Trig/glibc_sincos_throughput"},
+                     1.0,
+                     kNaN});
   return targets;
 }
 

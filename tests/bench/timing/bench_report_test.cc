@@ -187,6 +187,25 @@ TEST(BenchReport, ReplicateBatchingIsARatioPerRepetitionWithNoTarget) {
   EXPECT_NE(render_benchmark_report(in).find("| 0.62 | 0.50–0.75 | 2 | — | no target |"), std::string::npos);
 }
 
+TEST(BenchReport, PortableSineIsARatioToTheCLibrarysPerRepetition) {
+  // Latency 30 and 20 ns against glibc's 40 and 16: 0.75 and 1.25, median 1, within its limit of
+  // 1; throughput 5 and 6 against 10 and 8: 0.5 and 0.75, no target.
+  nlohmann::json benchmarks = nlohmann::json::array();
+  add(benchmarks, "Trig/portable_sincos_latency", {30.0, 20.0});
+  add(benchmarks, "Trig/glibc_sincos_latency", {40.0, 16.0});
+  add(benchmarks, "Trig/portable_sincos_throughput", {5.0, 6.0});
+  add(benchmarks, "Trig/glibc_sincos_throughput", {10.0, 8.0});
+  const std::vector<PerformanceTarget> targets = evaluate_targets(inputs_of(benchmarks));
+  const PerformanceTarget& latency = target(targets, "portable_sincos / glibc's sin and cos, latency");
+  EXPECT_DOUBLE_EQ(latency.value.median, 1.0);
+  EXPECT_DOUBLE_EQ(latency.value.min, 0.75);
+  EXPECT_DOUBLE_EQ(latency.value.max, 1.25);
+  EXPECT_DOUBLE_EQ(latency.limit, 1.0);
+  const PerformanceTarget& throughput = target(targets, "portable_sincos / glibc's sin and cos, throughput");
+  EXPECT_DOUBLE_EQ(throughput.value.median, 0.625);
+  EXPECT_FALSE(std::isfinite(throughput.limit));
+}
+
 TEST(BenchReport, PerCoordinateTargetDividesTheRowsOfTheSameRepetition) {
   // n = 12 at 48 and 96 ns against n = 1 at 10 and 40: per coordinate 0.4 and 0.2, median 0.3.
   nlohmann::json benchmarks = nlohmann::json::array();
