@@ -67,6 +67,26 @@ TEST(PortableTrig, WithinOneUlpNextToMultiplesOfHalfPi) {
   EXPECT_LE(worst, kMaxUlps);
 }
 
+TEST(PortableTrig, WithinOneUlpNextToOddMultiplesOfQuarterPi) {
+  // Where the quadrant changes and |r| is near π/4: the kernels' corrections are largest against
+  // the result there, and the rounding of |x| 2/π to k may pick either neighbour.
+  double worst = 0.0;
+  for (int k = 1; k < 64; k += 2) {
+    const double x = static_cast<double>(k * 0.785398163397448309615660845819875721L);
+    for (int j = -1000; j <= 1000; ++j) worst = std::max(worst, worst_ulps_at(x + j * 1e-7));
+  }
+  EXPECT_LE(worst, kMaxUlps);
+}
+
+TEST(PortableTrig, WithinOneUlpAtTheClosestDoubleToAMultipleOfHalfPi) {
+  // The double nearest 29 π/2 is 2^-60.5 from it, the closest of every k π/2 in the exact range:
+  // its cosine, ±r, needs r to about 2^-115 absolute, all of the reduction's lo.
+  const double x = static_cast<double>(29 * 1.570796326794896619231321691639751442L);
+  ASSERT_LT(std::fabs(static_cast<double>(cosl(static_cast<long double>(x)))), 1e-18);
+  EXPECT_LE(worst_ulps_at(x), kMaxUlps);
+  EXPECT_LE(worst_ulps_at(-x), kMaxUlps);
+}
+
 TEST(PortableTrig, EdgeCases) {
   EXPECT_EQ(std::bit_cast<std::uint64_t>(portable_sin(0.0)), std::bit_cast<std::uint64_t>(0.0));
   EXPECT_EQ(std::bit_cast<std::uint64_t>(portable_sin(-0.0)), std::bit_cast<std::uint64_t>(-0.0));
@@ -88,7 +108,8 @@ TEST(PortableTrig, EdgeCases) {
 }
 
 TEST(PortableTrig, BeyondTheExactRangeTheErrorIsThatOfRoundingTheArgument) {
-  // The header's statement: an absolute error up to about |x| 2^-52 (measured: |x| 2^-53), in [−1, 1].
+  // The header's statement up to 1e15 rad: an absolute error up to about |x| 2^-52 (measured:
+  // |x| 2^-53), in [−1, 1].
   std::mt19937_64 random(20);
   for (double end : {1e7, 1e12, 1e15}) {
     std::uniform_real_distribution<double> angle(kPortableTrigExactRange, end);
