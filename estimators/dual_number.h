@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 
+#include "stobench/estimators/portable_trig.h"
+
 namespace stobench {
 
 template <int N>
@@ -96,8 +98,16 @@ struct Dual {
     return Dual(e, e * x.v);
   }
   friend Dual log(const Dual& x) { return Dual(std::log(x.a), x.v * (1.0 / x.a)); }
-  friend Dual sin(const Dual& x) { return Dual(std::sin(x.a), std::cos(x.a) * x.v); }
-  friend Dual cos(const Dual& x) { return Dual(std::cos(x.a), -std::sin(x.a) * x.v); }
+  // The sine of the models' doubles (portable_trig.h), one call for the value and the derivative,
+  // so the EKF's estimates do not depend on the C library either.
+  friend Dual sin(const Dual& x) {
+    const SinCos sc = portable_sincos(x.a);
+    return Dual(sc.sin, sc.cos * x.v);
+  }
+  friend Dual cos(const Dual& x) {
+    const SinCos sc = portable_sincos(x.a);
+    return Dual(sc.cos, -sc.sin * x.v);
+  }
   friend Dual tanh(const Dual& x) {
     const double t = std::tanh(x.a);
     return Dual(t, (1.0 - t * t) * x.v);

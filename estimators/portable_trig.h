@@ -144,7 +144,8 @@ struct SinCos {
 
 /// For a model's templates, which run on doubles and on dual numbers (the EKF's Jacobian, Ceres'
 /// Jets in the fits): portable_sin and portable_cos on a double, the type's own sin and cos (found
-/// by argument-dependent lookup) on anything else.
+/// by argument-dependent lookup) on anything else. Dual's (dual_number.h) are portable_sincos of
+/// the value; Ceres' Jets keep the C library's.
 template <class T>
 T portable_sin(const T& x) {
   using std::sin;

@@ -134,11 +134,6 @@ std::vector<RatioTarget> ratio_targets() {
   // Monte Carlo replicates stepped together in structure-of-arrays form against one after another
   // (bench/timing/replicate_batching_benchmark.cc): measured, with no target.
   const std::string batching = "ReplicateBatching/";
-  targets.push_back({"replicate batching, EKF, the batched code on 1 replicate / the scalar EKF floor",
-                     batching + "ekf_batched_K1",
-                     {batching + "ekf_separate_K1"},
-                     1.0,
-                     kNaN});
   for (const auto& [row, what] : {std::pair{"ekf", "EKF"}, std::pair{"sto", "super-twisting (explicit floor)"}}) {
     for (const std::string k : {"2", "4", "8"}) {
       targets.push_back({std::string("replicate batching, ") + what + ", K = " + k + " replicates: batched / separate",

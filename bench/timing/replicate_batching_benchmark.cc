@@ -3,10 +3,8 @@
 // structure-of-arrays step, instead of one replicate after another as the study runs them. For
 // the two floors a study's time depends on most (docs/benchmarks.md):
 //   - ReplicateBatching/ekf_batched_K<K>: the EKF floor at n = K (bench/timing/step_floor_ekf.h,
-//     one array per state and covariance entry) with PortableSinCos, each coordinate a replicate,
-//     against ekf_separate_K<K>, K runs of the EKF floor at n = 1 as the step-cost rows run it
-//     (glibc's sin and cos); ekf_batched_K1 is the batched code on one replicate, which differs
-//     from the floor by its sine only;
+//     one array per state and covariance entry), each coordinate a replicate, against
+//     ekf_separate_K<K>, K runs of the EKF floor at n = 1 as the step-cost rows run it;
 //   - ReplicateBatching/sto_batched_K<K>: the explicit super-twisting floor at n = K
 //     (bench/timing/step_floors.h: its loop over coordinates is already one array per state),
 //     each coordinate a replicate, against sto_separate_K<K>, K runs of that floor at n = 1.
@@ -14,7 +12,7 @@
 // from a reset, replicate r measured through the study's sensor (plants/sensor.h) with Gaussian
 // noise and seed r + 1; its time is per replicate-step (the `steps` counter is K times the
 // window). `stobench bench-report` gives batched / separate per repetition (no target).
-// Under the portable flags g++ (-fopt-info-vec) vectorizes both loops of EkfFloor<K, PortableSinCos> with
+// Under the portable flags g++ (-fopt-info-vec) vectorizes both loops of EkfFloor<K> with
 // 16-byte vectors (two replicates per SSE2 register); the super-twisting floor's loop over the
 // coordinates it does not (it reports control flow in the loop, the call to std::sqrt it keeps
 // for errno), so sto_batched measures the array layout without SIMD.
@@ -114,7 +112,7 @@ void run_separate(benchmark::State& state, Scalar scalar) {
 
 template <int K>
 void ekf_batched(benchmark::State& state) {
-  run_batched<K>(state, make_ekf_floor<K, PortableSinCos>());
+  run_batched<K>(state, make_ekf_floor<K>());
 }
 template <int K>
 void ekf_separate(benchmark::State& state) {
@@ -135,8 +133,6 @@ void sto_separate(benchmark::State& state) {
   BENCHMARK_TEMPLATE(sto_batched, K)->Name("ReplicateBatching/sto_batched_K" #K);   \
   BENCHMARK_TEMPLATE(sto_separate, K)->Name("ReplicateBatching/sto_separate_K" #K)
 
-BENCHMARK_TEMPLATE(ekf_batched, 1)->Name("ReplicateBatching/ekf_batched_K1");
-BENCHMARK_TEMPLATE(ekf_separate, 1)->Name("ReplicateBatching/ekf_separate_K1");
 STOBENCH_REPLICATE_BATCHING(2);
 STOBENCH_REPLICATE_BATCHING(4);
 STOBENCH_REPLICATE_BATCHING(8);

@@ -54,9 +54,9 @@ template <int N>
 ExtendedKalmanFilter<BenchModel<N>> make_bench_ekf() {
   return make_paper_tuned<ExtendedKalmanFilter<BenchModel<N>>>("ekf", BenchModel<N>());
 }
-template <int N, class SinCosOf = GlibcSinCos>
-EkfFloor<N, SinCosOf> make_ekf_floor() {
-  return EkfFloor<N, SinCosOf>(make_bench_ekf<N>().parameters(), PaperExampleConfig{}.delta, BenchModel<N>());
+template <int N>
+EkfFloor<N> make_ekf_floor() {
+  return EkfFloor<N>(make_bench_ekf<N>().parameters(), PaperExampleConfig{}.delta, BenchModel<N>());
 }
 
 template <int N, int kOrder>

@@ -23,23 +23,13 @@
 
 namespace stobench {
 
-/// The sine and cosine of the floors' model: glibc's, as the filter's dual numbers evaluate them.
-struct GlibcSinCos {
-  static SinCos of(double q) { return {std::sin(q), std::cos(q)}; }
-};
-
-/// portable_sincos (estimators/portable_trig.h): branch-free and inlined, so a loop over the
-/// coordinates that calls it can be vectorized (the replicate-batching benchmark).
-struct PortableSinCos {
-  [[gnu::always_inline]] static SinCos of(double q) { return portable_sincos(q); }
-};
-
 /// n scalar 2-state filters in structure-of-arrays form: one array of n doubles per state and
 /// covariance entry. The coordinates are uncoupled, so every update and then every propagation is
 /// the same math as coordinate by coordinate, in loops over the coordinates that a compiler may
-/// vectorize. The same class steps K Monte Carlo replicates of one filter together, one
-/// coordinate per replicate (bench/timing/replicate_batching_benchmark.cc, with PortableSinCos).
-template <int N, class SinCosOf = GlibcSinCos>
+/// vectorize (portable_sincos, the filter's sine, is branch-free and inlined). The same class
+/// steps K Monte Carlo replicates of one filter together, one coordinate per replicate
+/// (bench/timing/replicate_batching_benchmark.cc).
+template <int N>
 class EkfFloor {
  public:
   static constexpr int kDim = N;
@@ -104,7 +94,7 @@ class EkfFloor {
   };
 
   [[gnu::always_inline]] Stage derivative(double q, double v, const double tq[2], const double tv[2], double u) const {
-    const SinCos sc = SinCosOf::of(q);
+    const SinCos sc = portable_sincos(q);
     const double g = model_.gravity_torque, c = model_.viscous;
     Stage st;
     st.dq = v;
@@ -251,9 +241,9 @@ class EkfFrictionFloor {
     double dq_t[3], dv_t[3];
   };
 
-  Stage derivative(double q, double v, double c, const double tq[3], const double tv[3], const double tc[3],
-                   double u) const {
-    const SinCos sc = GlibcSinCos::of(q);
+  [[gnu::always_inline]] Stage derivative(double q, double v, double c, const double tq[3], const double tv[3],
+                                          const double tc[3], double u) const {
+    const SinCos sc = portable_sincos(q);
     const double g = model_.gravity_torque, b = model_.viscous;
     const double s = std::tanh(v * inverse_width_), slope = (1.0 - s * s) * inverse_width_;
     Stage st;

@@ -154,12 +154,20 @@ TEST(PortableTrig, TheModelsGravityAndInertiaTermsUseIt) {
             -arm.mass2 * arm.length1 * arm.center2 * portable_sin(x) * (2.0 * 0.0 * 1.0 + 1.0 * 1.0));
 }
 
-TEST(PortableTrig, OnDualNumbersTheDerivativeIsTheOtherFunction) {
-  const Dual<1> x(0.3, 0);
-  const Dual<1> s = portable_sin(x), c = portable_cos(x);
-  EXPECT_EQ(s.a, std::sin(0.3));
-  EXPECT_EQ(s.v[0], std::cos(0.3));
-  EXPECT_EQ(c.v[0], -std::sin(0.3));
+TEST(PortableTrig, OnDualNumbersItIsTheSameSineAndTheDerivativeIsTheOtherFunction) {
+  // The EKF's Jacobian and its estimate come from the models' sine on dual numbers: the same
+  // bits as on doubles, at an angle where the C library's would differ.
+  const double angle = angle_where_libc_differs();
+  const Dual<2> x(angle, Vec<2>(1.0, -2.0));
+  const Dual<2> s = sin(x), c = cos(x);
+  EXPECT_EQ(s.a, portable_sin(angle));
+  EXPECT_EQ(s.v[0], portable_cos(angle));
+  EXPECT_EQ(s.v[1], -2.0 * portable_cos(angle));
+  EXPECT_EQ(c.a, portable_cos(angle));
+  EXPECT_EQ(c.v[0], -portable_sin(angle));
+  EXPECT_EQ(c.v[1], 2.0 * portable_sin(angle));
+  const Dual<2> through_the_template = portable_sin(x);
+  EXPECT_EQ(through_the_template.a, s.a);
 }
 
 }  // namespace

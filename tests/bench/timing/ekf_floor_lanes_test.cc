@@ -1,7 +1,7 @@
 // The EKF floor's coordinates as lanes (bench/timing/step_floor_ekf.h), as the replicate-batching
 // benchmark steps K Monte Carlo replicates together: each lane computes what the one-coordinate
-// floor computes on that lane's samples alone, and a lane's numbers do not depend on the other
-// lanes (nor on K).
+// floor computes on that lane's samples alone, bit for bit, and a lane's numbers do not depend on
+// the other lanes (nor on K).
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,6 @@
 
 #include "bench/timing/benchmark_inputs.h"
 #include "bench/timing/step_cost_estimators.h"
-#include "stobench/estimators/tuning_rules.h"
 
 namespace stobench {
 namespace {
@@ -44,43 +43,11 @@ Sample<kLanes> batched_sample(const Sample<1>& s, int k) {
   return out;
 }
 
-EkfFloor<kLanes, PortableSinCos> make_batch() { return make_ekf_floor<kLanes, PortableSinCos>(); }
-
-// The same operations as the one-coordinate floor except the sine (portable_sincos against glibc's sin and cos,
-// both within 1 ulp), so the lanes agree with the floor to rounding: the tolerance of
-// StepFloors.EkfFloorIsTheFilterToRounding (tests/bench/timing/step_floors_test.cc), 1e-13
-// relative on q and that times the rule's bandwidth ω = 2π/(20δ) on q̇; a wrong Jacobian or
-// covariance term, or a lane fed another lane's sample, moves the estimates far beyond it.
-TEST(ReplicateBatchEkf, EveryLaneIsTheScalarFloorOnItsOwnSamplesToRounding) {
-  constexpr double kRoundingTolerance = 1e-13;
-  const double bandwidth = sampling_bandwidth(PaperExampleConfig{}.delta);
-  const StepWindow<1>& window = paper_step_window<1>();
-  EkfFloor<kLanes, PortableSinCos> batch = make_batch();
-  std::vector<EkfFloor<1>> floors(kLanes, make_ekf_floor<1>());
-  Estimate<kLanes> start;
-  for (int r = 0; r < kLanes; ++r) {
-    const Estimate<1> x0 = lane_start(window.x0, r);
-    start.q[r] = x0.q[0];
-    start.qdot[r] = x0.qdot[0];
-    floors[r].reset(x0);
-  }
-  batch.reset(start);
-  for (int k = 0; k < kSteps; ++k) {
-    batch.step(batched_sample(window.samples[k], k));
-    for (int r = 0; r < kLanes; ++r) {
-      floors[r].step(lane_sample(window.samples[k], r, k));
-      const double tolerance = kRoundingTolerance * (1.0 + std::abs(floors[r].q(0)));
-      ASSERT_NEAR(batch.q(r), floors[r].q(0), tolerance) << "step " << k << " lane " << r;
-      ASSERT_NEAR(batch.qdot(r), floors[r].qdot(0), tolerance * bandwidth) << "step " << k << " lane " << r;
-    }
-  }
-}
-
 // Vectorized or not, a lane does the same IEEE operations (the build has no -ffast-math and
 // contracts nothing), so K lanes are K one-lane runs bit for bit.
 TEST(ReplicateBatchEkf, FourLanesAreFourOneLaneRunsBitForBit) {
   const StepWindow<1>& window = paper_step_window<1>();
-  EkfFloor<kLanes, PortableSinCos> batch = make_batch();
+  EkfFloor<kLanes> batch = make_ekf_floor<kLanes>();
   Estimate<kLanes> start;
   for (int r = 0; r < kLanes; ++r) {
     start.q[r] = lane_start(window.x0, r).q[0];
@@ -96,7 +63,7 @@ TEST(ReplicateBatchEkf, FourLanesAreFourOneLaneRunsBitForBit) {
     }
   }
   for (int r = 0; r < kLanes; ++r) {
-    EkfFloor<1, PortableSinCos> one = make_ekf_floor<1, PortableSinCos>();
+    EkfFloor<1> one = make_ekf_floor<1>();
     one.reset(lane_start(window.x0, r));
     for (int k = 0; k < kSteps; ++k) {
       one.step(lane_sample(window.samples[k], r, k));
