@@ -150,6 +150,11 @@ std::vector<RatioTarget> ratio_targets() {
                      {"Trig/glibc_sincos_latency"},
                      1.0,
                      1.0});
+  targets.push_back({"portable_sincos / glibc's sin and cos, latency within ±0.8 rad (glibc's shortest path)",
+                     "Trig/portable_sincos_latency_small",
+                     {"Trig/glibc_sincos_latency_small"},
+                     1.0,
+                     kNaN});
   targets.push_back({"portable_sincos / glibc's sin and cos, throughput (independent arguments)",
                      "Trig/portable_sincos_throughput",
                      {"Trig/glibc_sincos_throughput"},

@@ -201,6 +201,7 @@ TEST(BenchReport, PortableSineIsARatioToTheCLibrarysPerRepetition) {
   EXPECT_DOUBLE_EQ(latency.value.min, 0.75);
   EXPECT_DOUBLE_EQ(latency.value.max, 1.25);
   EXPECT_DOUBLE_EQ(latency.limit, 1.0);
+  EXPECT_TRUE(target(targets, "portable_sincos / glibc's sin and cos, latency within").missing_input);
   const PerformanceTarget& throughput = target(targets, "portable_sincos / glibc's sin and cos, throughput");
   EXPECT_DOUBLE_EQ(throughput.value.median, 0.625);
   EXPECT_FALSE(std::isfinite(throughput.limit));
