@@ -8,7 +8,7 @@
 //     what an RK4 stage, which needs the sine of the state its last stage produced, waits for;
 //   - Trig/*_sincos_latency_small: the same over [−0.8, 0.8] rad, where glibc takes its shortest
 //     path (|x| < 0.855: no reduction, a table and a short polynomial) and ours does all its work
-//     (it has no branch): the angles of the step-cost window of the paper's example (0.5–0.75 rad);
+//     (it has no branch): the angles of the step-cost window of the paper's example (about 0.5–0.75 rad);
 //   - Trig/*_sincos_throughput: the [−3, 3] sweep's angles independent of each other, sin and cos
 //     stored to two arrays, a loop g++ may vectorize for portable_sincos (inlined, branch-free).
 // Each row's time is per sincos (the `steps` counter is the sweep's length); `stobench
