@@ -134,11 +134,6 @@ std::vector<RatioTarget> ratio_targets() {
   // Monte Carlo replicates stepped together in structure-of-arrays form against one after another
   // (bench/timing/replicate_batching_benchmark.cc): measured, with no target.
   const std::string batching = "ReplicateBatching/";
-  targets.push_back({"replicate batching, EKF, the batched code on 1 replicate / the scalar EKF floor",
-                     batching + "ekf_batched_K1",
-                     {batching + "ekf_separate_K1"},
-                     1.0,
-                     kNaN});
   for (const auto& [row, what] : {std::pair{"ekf", "EKF"}, std::pair{"sto", "super-twisting (explicit floor)"}}) {
     for (const std::string k : {"2", "4", "8"}) {
       targets.push_back({std::string("replicate batching, ") + what + ", K = " + k + " replicates: batched / separate",
@@ -148,6 +143,23 @@ std::vector<RatioTarget> ratio_targets() {
                          kNaN});
     }
   }
+  // Our sine against the C library's (bench/timing/trig_benchmark.cc): the EKF's RK4 stages wait
+  // for each sine in turn, so its latency must not exceed glibc's; its throughput is measured.
+  targets.push_back({"portable_sincos / glibc's sin and cos, latency (a dependent chain)",
+                     "Trig/portable_sincos_latency",
+                     {"Trig/glibc_sincos_latency"},
+                     1.0,
+                     1.0});
+  targets.push_back({"portable_sincos / glibc's sin and cos, latency within ±0.8 rad (glibc's shortest path)",
+                     "Trig/portable_sincos_latency_small",
+                     {"Trig/glibc_sincos_latency_small"},
+                     1.0,
+                     kNaN});
+  targets.push_back({"portable_sincos / glibc's sin and cos, throughput (independent arguments)",
+                     "Trig/portable_sincos_throughput",
+                     {"Trig/glibc_sincos_throughput"},
+                     1.0,
+                     kNaN});
   return targets;
 }
 

@@ -67,6 +67,26 @@ TEST(PortableTrig, WithinOneUlpNextToMultiplesOfHalfPi) {
   EXPECT_LE(worst, kMaxUlps);
 }
 
+TEST(PortableTrig, WithinOneUlpNextToOddMultiplesOfQuarterPi) {
+  // Where the quadrant changes and |r| is near π/4: the kernels' corrections are largest against
+  // the result there, and the rounding of |x| 2/π to k may pick either neighbour.
+  double worst = 0.0;
+  for (int k = 1; k < 64; k += 2) {
+    const double x = static_cast<double>(k * 0.785398163397448309615660845819875721L);
+    for (int j = -1000; j <= 1000; ++j) worst = std::max(worst, worst_ulps_at(x + j * 1e-7));
+  }
+  EXPECT_LE(worst, kMaxUlps);
+}
+
+TEST(PortableTrig, WithinOneUlpAtTheClosestDoubleToAMultipleOfHalfPi) {
+  // The double nearest 29 π/2 is 2^-60.5 from it, the closest of every k π/2 in the exact range:
+  // its cosine, ±r, needs r to about 2^-115 absolute, all of the reduction's lo.
+  const double x = static_cast<double>(29 * 1.570796326794896619231321691639751442L);
+  ASSERT_LT(std::fabs(static_cast<double>(cosl(static_cast<long double>(x)))), 1e-18);
+  EXPECT_LE(worst_ulps_at(x), kMaxUlps);
+  EXPECT_LE(worst_ulps_at(-x), kMaxUlps);
+}
+
 TEST(PortableTrig, EdgeCases) {
   EXPECT_EQ(std::bit_cast<std::uint64_t>(portable_sin(0.0)), std::bit_cast<std::uint64_t>(0.0));
   EXPECT_EQ(std::bit_cast<std::uint64_t>(portable_sin(-0.0)), std::bit_cast<std::uint64_t>(-0.0));
@@ -88,7 +108,8 @@ TEST(PortableTrig, EdgeCases) {
 }
 
 TEST(PortableTrig, BeyondTheExactRangeTheErrorIsThatOfRoundingTheArgument) {
-  // The header's statement: an absolute error up to about |x| 2^-52 (measured: |x| 2^-53), in [−1, 1].
+  // The header's statement up to 1e15 rad: an absolute error up to about |x| 2^-52 (measured:
+  // |x| 2^-53), in [−1, 1].
   std::mt19937_64 random(20);
   for (double end : {1e7, 1e12, 1e15}) {
     std::uniform_real_distribution<double> angle(kPortableTrigExactRange, end);
@@ -133,12 +154,20 @@ TEST(PortableTrig, TheModelsGravityAndInertiaTermsUseIt) {
             -arm.mass2 * arm.length1 * arm.center2 * portable_sin(x) * (2.0 * 0.0 * 1.0 + 1.0 * 1.0));
 }
 
-TEST(PortableTrig, OnDualNumbersTheDerivativeIsTheOtherFunction) {
-  const Dual<1> x(0.3, 0);
-  const Dual<1> s = portable_sin(x), c = portable_cos(x);
-  EXPECT_EQ(s.a, std::sin(0.3));
-  EXPECT_EQ(s.v[0], std::cos(0.3));
-  EXPECT_EQ(c.v[0], -std::sin(0.3));
+TEST(PortableTrig, OnDualNumbersItIsTheSameSineAndTheDerivativeIsTheOtherFunction) {
+  // The EKF's Jacobian and its estimate come from the models' sine on dual numbers: the same
+  // bits as on doubles, at an angle where the C library's would differ.
+  const double angle = angle_where_libc_differs();
+  const Dual<2> x(angle, Vec<2>(1.0, -2.0));
+  const Dual<2> s = sin(x), c = cos(x);
+  EXPECT_EQ(s.a, portable_sin(angle));
+  EXPECT_EQ(s.v[0], portable_cos(angle));
+  EXPECT_EQ(s.v[1], -2.0 * portable_cos(angle));
+  EXPECT_EQ(c.a, portable_cos(angle));
+  EXPECT_EQ(c.v[0], -portable_sin(angle));
+  EXPECT_EQ(c.v[1], 2.0 * portable_sin(angle));
+  const Dual<2> through_the_template = portable_sin(x);
+  EXPECT_EQ(through_the_template.a, s.a);
 }
 
 }  // namespace
