@@ -20,14 +20,17 @@ template <int N>
 struct Dual {
   using Tangent = Eigen::Matrix<double, N, 1>;
 
-  double a = 0.0;               ///< the value
-  Tangent v = Tangent::Zero();  ///< the derivatives with respect to the N seeded inputs
+  double a;   ///< the value
+  Tangent v;  ///< the derivatives with respect to the N seeded inputs
 
+  /// Uninitialized, as a double is (`Dual<N> x{}` is zero): the matrices of dual numbers that an
+  /// evaluation creates are written before they are read, and zeroing them first would cost a
+  /// store per derivative for nothing.
   Dual() = default;
   /// A constant: zero derivatives.
-  explicit Dual(double value) : a(value) {}
+  explicit Dual(double value) : a(value), v(Tangent::Zero()) {}
   /// The k-th independent variable: derivative 1 in direction k.
-  Dual(double value, int k) : a(value) { v[k] = 1.0; }
+  Dual(double value, int k) : a(value), v(Tangent::Unit(k)) {}
   /// From an Eigen expression of the derivatives, evaluated straight into v (no temporary).
   template <typename Derived>
   Dual(double value, const Eigen::MatrixBase<Derived>& tangent) : a(value), v(tangent) {}
