@@ -71,7 +71,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   using Params = EkfParams<kDim>;
 
   ExtendedKalmanFilter(Model model, Params params, double delta)
-      : model_(std::move(model)), params_(std::move(params)), delta_(delta) {
+      : model_(std::move(model)), params_(std::move(params)), delta_(delta), rk4_weight_(delta / 6.0) {
     require_positive(params_.measurement_variance, "ekf.measurement_variance");
     require_positive(params_.acceleration_density, "ekf.acceleration_density");
     require_positive(params_.initial_position_variance, "ekf.initial_position_variance");
@@ -135,6 +135,11 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     return estimate_;
   }
 
+  /// update then propagate (StepsBySample), flattened as propagate is: one function per step.
+  [[gnu::flatten]] const Estimate<kDim>& step(const Sample<kDim>& s) noexcept {
+    return StepsBySample<ExtendedKalmanFilter, kDim>::step(s);
+  }
+
   /// Flattened (everything it calls inlined, the model's acceleration included): RK4 evaluates
   /// the model four times on dual numbers, and out of line each evaluation recomputes the
   /// model's constants (1/J, the smoothed sign's 1/w) and spills around the sine.
@@ -145,7 +150,9 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     // block, not as the state.
     using J = Dual<kBlockDim>;
     Vec<kStateDim, J> xj;
-    for (int i = 0; i < kStateDim; ++i) xj[i] = J(x_[i], i / kBlocks);
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int l = 0; l < kBlockDim; ++l) xj[state_index(b, l)] = J(x_[state_index(b, l)], l);
+    }
     const Vec<kStateDim, J> next = transition<J>(t_, xj, u);
     for (int i = 0; i < kStateDim; ++i) x_[i] = next[i].a;
     for (int b = 0; b < kBlocks; ++b) {
@@ -154,21 +161,35 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
       // P⁻ = F P⁺ Fᵀ + Q
       Block& p = p_[b];
       p = f * p * f.transpose() + q_[b];
-      p = 0.5 * (p + p.transpose()).eval();
+      symmetrize(p);
     }
   }
 
-  /// φ(x, u): one RK4 step of length δ from time t with u held, on any scalar T.
+  /// φ(x, u): one RK4 step of length δ from time t with u held, on any scalar T: with the
+  /// stages x₁ = x, x_{i+1} = x + α_i k_i (α = δ/2, δ/2, δ) and k_i = (q̇_i, f_i, 0) at x_i,
+  ///   φ(x, u) = x + (δ/6) (k1 + 2 k2 + 2 k3 + k4).
   template <typename T>
   Vec<kStateDim, T> transition(double t, const Vec<kStateDim, T>& x, const V& u) const {
-    // The RK4 weights multiply as plain doubles: a dual times a constant dual would compute the
-    // same products plus zero tangent terms (c v + 0 a), twice the work for the same result.
+    // Computed on the positions and velocities as vectors (the model's arguments, so no stage is
+    // copied into them), with the position part of k_i being the stage's velocity q̇_i, and the
+    // friction levels left as they are (c' = 0). The RK4 weights multiply as plain doubles: a
+    // dual times a constant dual would compute the same products plus zero tangent terms
+    // (c v + 0 a), twice the work for the same result. The held input is converted to T once.
     const double h = delta_;
-    const Vec<kStateDim, T> k1 = derivative<T>(t, x, u);
-    const Vec<kStateDim, T> k2 = derivative<T>(t + 0.5 * h, (x + (0.5 * h) * k1).eval(), u);
-    const Vec<kStateDim, T> k3 = derivative<T>(t + 0.5 * h, (x + (0.5 * h) * k2).eval(), u);
-    const Vec<kStateDim, T> k4 = derivative<T>(t + h, (x + h * k3).eval(), u);
-    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    const Vec<kDim, T> held = u.template cast<T>();
+    const Vec<kDim, T> q1 = x.template head<kDim>(), v1 = x.template segment<kDim>(kDim);
+    const Vec<kDim, T> a1 = acceleration<T>(t, q1, v1, x, held);
+    const Vec<kDim, T> q2 = q1 + (0.5 * h) * v1, v2 = v1 + (0.5 * h) * a1;
+    const Vec<kDim, T> a2 = acceleration<T>(t + 0.5 * h, q2, v2, x, held);
+    const Vec<kDim, T> q3 = q1 + (0.5 * h) * v2, v3 = v1 + (0.5 * h) * a2;
+    const Vec<kDim, T> a3 = acceleration<T>(t + 0.5 * h, q3, v3, x, held);
+    const Vec<kDim, T> q4 = q1 + h * v3, v4 = v1 + h * a3;
+    const Vec<kDim, T> a4 = acceleration<T>(t + h, q4, v4, x, held);
+    Vec<kStateDim, T> next;
+    next.template head<kDim>() = q1 + rk4_weight_ * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+    next.template segment<kDim>(kDim) = v1 + rk4_weight_ * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    if constexpr (kAugmentFriction) next.template tail<kDim>() = x.template tail<kDim>();
+    return next;
   }
 
   /// x̂(t_k) from the last update (propagate does not change it).
@@ -204,6 +225,14 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     return m;
   }
 
+  /// P ← (P + Pᵀ) / 2 against rounding, off the diagonal: on it (p + p) / 2 is p exactly (for p
+  /// below half the largest double), and (a + b) / 2 is the same number at (i, k) and (k, i).
+  static void symmetrize(Block& p) {
+    for (int i = 0; i < kBlockDim; ++i) {
+      for (int k = i + 1; k < kBlockDim; ++k) p(i, k) = p(k, i) = 0.5 * (p(i, k) + p(k, i));
+    }
+  }
+
   /// The measurement update of block b, whose positions are the coordinates b, ...,
   /// b + kBlockMeasurements − 1 of y.
   void update_block(int b, const V& y) {
@@ -225,23 +254,19 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
     i_kh.template leftCols<kBlockMeasurements>() -= k;
     const Block krk = k * r.asDiagonal() * k.transpose();
     p = i_kh * p * i_kh.transpose() + krk;
-    p = 0.5 * (p + p.transpose()).eval();
+    symmetrize(p);
   }
 
+  /// q̈ at a stage (q, q̇) of state x: the model's f, less c ∘ s_w(q̇) with the friction levels c of x.
   template <typename T>
-  Vec<kStateDim, T> derivative(double t, const Vec<kStateDim, T>& x, const V& u) const {
-    const Vec<kDim, T> q = x.template head<kDim>();
-    const Vec<kDim, T> qdot = x.template segment<kDim>(kDim);
-    Vec<kDim, T> acceleration = model_.acceleration(t, q, qdot, u.template cast<T>().eval());
+  Vec<kDim, T> acceleration(double t, const Vec<kDim, T>& q, const Vec<kDim, T>& qdot, const Vec<kStateDim, T>& x,
+                            const Vec<kDim, T>& u) const {
+    Vec<kDim, T> a = model_.acceleration(t, q, qdot, u);
     if constexpr (kAugmentFriction) {
       const SignFunction smooth = SignFunction::tanh(params_.friction_sign_width);
-      for (int j = 0; j < kDim; ++j) acceleration[j] -= x[2 * kDim + j] * smooth(qdot[j]);
+      for (int j = 0; j < kDim; ++j) a[j] -= x[2 * kDim + j] * smooth(qdot[j]);
     }
-    Vec<kStateDim, T> dx;
-    dx.template head<kDim>() = qdot;
-    dx.template segment<kDim>(kDim) = acceleration;
-    if constexpr (kAugmentFriction) dx.template tail<kDim>().setConstant(T(0));
-    return dx;
+    return a;
   }
 
   void publish() {
@@ -252,6 +277,7 @@ class ExtendedKalmanFilter : public StepsBySample<ExtendedKalmanFilter<Model, kA
   Model model_;
   Params params_;
   double delta_;
+  double rk4_weight_;  ///< δ / 6
   Blocks q_;
   State x_ = State::Zero();
   Blocks p_;

@@ -297,6 +297,33 @@ TEST(ExtendedKalmanFilter, BlockCovarianceOfADecoupledModelIsTheFullFilter) {
   expect_blocks_are_the_full_filter<true>();
 }
 
+/// step() runs update then propagate in one flattened function (the call of the studies and the
+/// benchmarks); the closed loop of plants/sampled_run.h calls the two apart. Same numbers, bit for
+/// bit, state and covariance after every sample.
+template <bool kAugment>
+void expect_step_is_update_then_propagate() {
+  constexpr int N = 3;
+  using Filter = ExtendedKalmanFilter<UncoupledPendulums<N>, kAugment>;
+  const double delta = 1e-3;
+  Filter stepped(UncoupledPendulums<N>{}, joint_params<N>(), delta);
+  Filter apart = stepped;
+  stepped.reset({});
+  apart.reset({});
+  const std::vector<Sample<N>> samples = swinging_samples<N>(2000, delta);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    stepped.step(samples[k]);
+    apart.update(samples[k].t, samples[k].y);
+    apart.propagate(samples[k].u);
+    ASSERT_TRUE((stepped.state().array() == apart.state().array()).all()) << "step " << k;
+    ASSERT_TRUE((stepped.covariance().array() == apart.covariance().array()).all()) << "step " << k;
+  }
+}
+
+TEST(ExtendedKalmanFilter, StepIsUpdateThenPropagateBitForBit) {
+  expect_step_is_update_then_propagate<false>();
+  expect_step_is_update_then_propagate<true>();
+}
+
 TEST(ExtendedKalmanFilter, BlockStepAllocatesNothing) {
   using Filter = ExtendedKalmanFilter<UncoupledPendulums<3>, true>;
   const std::vector<Sample<3>> samples = swinging_samples<3>(100, 1e-3);
