@@ -45,7 +45,7 @@ class EkfFloor {
   static constexpr int kDim = N;
 
   EkfFloor(const EkfParams<N>& params, double delta, const DecoupledPendulumModel<N>& m)
-      : model_(m), delta_(delta), inverse_inertia_(1.0 / m.inertia()) {
+      : model_(m), delta_(delta), rk4_weight_(delta / 6.0), inverse_inertia_(1.0 / m.inertia()) {
     for (int j = 0; j < N; ++j) {
       const double qv = params.acceleration_density[j];
       r_[j] = params.measurement_variance[j];
@@ -138,7 +138,7 @@ class EkfFloor {
     const Stage k3 = derivative(q, v, tq, tv, u);
     advance(k3, h, q, v);
     const Stage k4 = derivative(q, v, tq, tv, u);
-    const double w = h / 6.0;
+    const double w = rk4_weight_;
     q_[j] = x0 + w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
     v_[j] = x1 + w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
     double f[2][2];
@@ -156,7 +156,7 @@ class EkfFloor {
   }
 
   PendulumFloorModel model_;
-  double delta_, inverse_inertia_;
+  double delta_, rk4_weight_, inverse_inertia_;  // rk4_weight_ = δ / 6, as the filter keeps it
   double r_[N], p0_11_[N], p0_22_[N], q11_[N], q12_[N], q22_[N];
   double q_[N], v_[N], p11_[N], p12_[N], p22_[N];
   double q_est_[N], qdot_est_[N];
@@ -177,6 +177,7 @@ class EkfFrictionFloor {
   EkfFrictionFloor(const EkfParams<N>& params, double delta, const DecoupledPendulumModel<N>& m)
       : model_(m),
         delta_(delta),
+        rk4_weight_(delta / 6.0),
         inverse_inertia_(1.0 / m.inertia()),
         inverse_width_(1.0 / params.friction_sign_width) {
     for (int j = 0; j < N; ++j) {
@@ -289,7 +290,7 @@ class EkfFrictionFloor {
     const Stage k3 = derivative(q, v, x[2], tq, tv, identity[2], u);
     advance(k3, h, q, v);
     const Stage k4 = derivative(q, v, x[2], tq, tv, identity[2], u);
-    const double w = h / 6.0;
+    const double w = rk4_weight_;
     x[0] += w * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
     x[1] += w * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
     double f[3][3];
@@ -312,7 +313,7 @@ class EkfFrictionFloor {
   }
 
   PendulumFloorModel model_;
-  double delta_, inverse_inertia_, inverse_width_;
+  double delta_, rk4_weight_, inverse_inertia_, inverse_width_;  // rk4_weight_ = δ / 6
   double r_[N], p0_[N][3] = {}, q_[N][6] = {};
   double x_[N][3], p_[N][6];
   double q_est_[N], qdot_est_[N], c_est_[N];
