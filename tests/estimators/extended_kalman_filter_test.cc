@@ -73,6 +73,40 @@ TEST(ExtendedKalmanFilter, JacobianMatchesFiniteDifferencesOfTheProcessModel) {
   }
 }
 
+TEST(ExtendedKalmanFilter, TransitionAndJacobianAreTheRk4PolynomialOnALinearModel) {
+  // On a linear model x' = A x + g (a mass-spring-damper, q'' = (u - k q - c q')/m), one RK4 step
+  // in closed form is phi = T x + S g with T = I + hA + (hA)^2/2 + (hA)^3/6 + (hA)^4/24 and
+  // S = h (I + hA/2 + (hA)^2/6 + (hA)^3/24) (the RK4 stability polynomial; Butcher, "Numerical
+  // Methods for Ordinary Differential Equations", 3rd ed., Wiley 2016, section 23), and its
+  // Jacobian F is T, so propagate turns P into T P T^T + Q. Both sides evaluate the same
+  // polynomials in another order: they agree to rounding (1e-14 on entries of order 1), while a
+  // wrong stage (x3 from k1 instead of k2) moves phi and F by O(h^3 |A|^2), about 1e-4 at h = 0.05.
+  using Model = PlantNominalModel<MassSpring>;
+  const MassSpring spring{.mass = 2.0, .stiffness = 8.0, .joint_friction = {.coulomb = 0.0, .viscous = 0.6}};
+  const Model model(spring, NominalTerms{.gravity = true, .viscous_friction = true, .dry_friction = false});
+  const double h = 0.05, u = 0.7;
+  ExtendedKalmanFilter<Model> ekf(model, params(1e-6, 1.0, 1e-2, 1.0), h);
+  Mat<2> a;
+  a << 0.0, 1.0, -spring.stiffness / spring.mass, -0.6 / spring.mass;
+  const Mat<2> ha = h * a, i = Mat<2>::Identity();
+  const Mat<2> t = i + ha + ha * ha / 2.0 + ha * ha * ha / 6.0 + ha * ha * ha * ha / 24.0;
+  const Mat<2> s = h * (i + ha / 2.0 + ha * ha / 6.0 + ha * ha * ha / 24.0);
+  const Vec<2> x(0.3, -1.2), g(0.0, u / spring.mass);
+  const Vec<2> expected = t * x + s * g, phi = ekf.transition<double>(0.0, x, Vec<1>(u));
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(phi[k], expected[k], 1e-14) << "phi entry " << k;
+  ekf.reset({Vec<1>(x[0]), Vec<1>(x[1])});
+  Mat<2> p;
+  p << 0.5, 0.1, 0.1, 2.0;
+  ekf.set_covariance(p);
+  ekf.propagate(Vec<1>(u));
+  const Mat<2> expected_p = t * p * t.transpose() + ekf.process_noise();
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(ekf.state()[k], expected[k], 1e-14) << "state entry " << k;
+    for (int l = 0; l < 2; ++l)
+      EXPECT_NEAR(ekf.covariance()(k, l), expected_p(k, l), 1e-14) << "P(" << k << ", " << l << ")";
+  }
+}
+
 TEST(ExtendedKalmanFilter, NeesIsInsideItsChiSquareInterval) {
   // Monte Carlo consistency (Bar-Shalom et al. §5.4.2): truth x_{k+1} = φ(x_k, u_k) + w_k,
   // w ~ N(0, Q), x_0 ~ N(x̂_0, P_0), y = q + v, v ~ N(0, r). For a consistent filter the NEES
