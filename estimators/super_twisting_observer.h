@@ -139,7 +139,11 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
 
  private:
   /// x̂(t_i) to x̂(t_{i+1}) from the new sample y_{i+1} (super_twisting_step.h).
-  void implicit_step(double t_next, const V& y_next) {
+  /// Flattened (everything it calls inlined: the landing, the model's acceleration and its sine):
+  /// left to itself, g++ keeps some of them out of line or not depending on what else the
+  /// translation unit holds, and the fixed-point iteration then pays a call, spills and the
+  /// model's constants at every evaluation.
+  [[gnu::flatten]] void implicit_step(double t_next, const V& y_next) {
     V injection;
     if (options_.discretization == Discretization::kSemiImplicit) {
       x_ = land(y_next, f_, injection);

@@ -30,8 +30,20 @@ class DecoupledPendulumModel {
   /// Jacobian (estimators/portable_trig.h: portable_sin on doubles, the dual number's own sin on it).
   template <typename T>
   Vec<N, T> acceleration(double /*t*/, const Vec<N, T>& q, const Vec<N, T>& qdot, const Vec<N, T>& u) const {
+    const auto term = [&](int j) {
+      return (u[j] - gravity_torque_ * portable_sin(q[j]) - viscous_ * qdot[j]) / inertia_;
+    };
     Vec<N, T> a;
-    for (int j = 0; j < N; ++j) a[j] = (u[j] - gravity_torque_ * portable_sin(q[j]) - viscous_ * qdot[j]) / inertia_;
+    if constexpr (N == 2) {
+      // g++ unrolls a loop of two sines completely before it vectorizes, and leaves them scalar;
+      // kept a loop, it runs as one iteration on SSE2 pairs, as the floors' model loops do. At
+      // n = 6 and 12 the loop vectorizes as it is and is unrolled afterwards, which the pragma
+      // would forbid (more instructions per step, callgrind).
+#pragma GCC unroll 1
+      for (int j = 0; j < N; ++j) a[j] = term(j);
+    } else {
+      for (int j = 0; j < N; ++j) a[j] = term(j);
+    }
     return a;
   }
 
