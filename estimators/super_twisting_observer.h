@@ -87,11 +87,16 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
       x_.q += increment_.q;
       x_.qdot += increment_.qdot;
     } else if (stepped_) {
-      if (measured_) {
-        implicit_step(t, y);
-      } else {
+      if (!measured_) {
         predict(options_.discretization == Discretization::kSemiImplicit ? f_
                                                                          : model_.acceleration(t_, y_, x_.qdot, u_));
+      } else if (options_.discretization == Discretization::kSemiImplicit) {
+        // The model term f_ was evaluated at t_i by propagate.
+        V injection;
+        x_ = land(y, f_, injection);
+        filter_injection(injection);
+      } else {
+        implicit_step(t, y);
       }
     }
     stepped_ = false;
@@ -138,18 +143,13 @@ class SuperTwistingObserver : public StepsBySample<SuperTwistingObserver<Model>,
   const V& equivalent_injection() const { return equivalent_injection_; }
 
  private:
-  /// x̂(t_i) to x̂(t_{i+1}) from the new sample y_{i+1} (super_twisting_step.h).
+  /// The implicit scheme: x̂(t_i) to x̂(t_{i+1}) from the new sample y_{i+1} (super_twisting_step.h).
   /// Flattened (everything it calls inlined: the landing, the model's acceleration and its sine):
   /// left to itself, g++ keeps some of them out of line or not depending on what else the
   /// translation unit holds, and the fixed-point iteration then pays a call, spills and the
   /// model's constants at every evaluation.
   [[gnu::flatten]] void implicit_step(double t_next, const V& y_next) {
     V injection;
-    if (options_.discretization == Discretization::kSemiImplicit) {
-      x_ = land(y_next, f_, injection);
-      filter_injection(injection);
-      return;
-    }
     // Backward Euler on the model term: φ = f(t_{i+1}, y_{i+1}, x̂2(t_{i+1}), u_i), a fixed point.
     Estimate<kDim> next = land(y_next, model_.acceleration(t_next, y_next, x_.qdot, u_), injection);
     for (int iteration = 1;; ++iteration) {

@@ -43,16 +43,19 @@ void expect_floor_matches_observer(Discretization d) {
 
 TEST(StepFloors, ExplicitFloorIsTheObserverBitForBit) {
   expect_floor_matches_observer<1, SuperTwistingExplicitFloor<1>>(Discretization::kExplicitEuler);
+  expect_floor_matches_observer<2, SuperTwistingExplicitFloor<2>>(Discretization::kExplicitEuler);
   expect_floor_matches_observer<6, SuperTwistingExplicitFloor<6>>(Discretization::kExplicitEuler);
 }
 
 TEST(StepFloors, SemiImplicitFloorIsTheObserverBitForBit) {
   expect_floor_matches_observer<1, SuperTwistingSemiImplicitFloor<1>>(Discretization::kSemiImplicit);
+  expect_floor_matches_observer<2, SuperTwistingSemiImplicitFloor<2>>(Discretization::kSemiImplicit);
   expect_floor_matches_observer<6, SuperTwistingSemiImplicitFloor<6>>(Discretization::kSemiImplicit);
 }
 
 TEST(StepFloors, ImplicitFloorIsTheObserverBitForBit) {
   expect_floor_matches_observer<1, SuperTwistingImplicitFloor<1>>(Discretization::kImplicit);
+  expect_floor_matches_observer<2, SuperTwistingImplicitFloor<2>>(Discretization::kImplicit);
   expect_floor_matches_observer<6, SuperTwistingImplicitFloor<6>>(Discretization::kImplicit);
 }
 
@@ -96,6 +99,7 @@ TEST(StepFloors, LuenbergerFloorIsTheObserverBitForBit) {
 
 TEST(StepFloors, HighGainFloorIsTheObserverBitForBit) {
   expect_floor_tracks<1>(make_bench_high_gain<1>(), make_high_gain_floor<1>(), 0.0, "high_gain n=1");
+  expect_floor_tracks<2>(make_bench_high_gain<2>(), make_high_gain_floor<2>(), 0.0, "high_gain n=2");
   expect_floor_tracks<6>(make_bench_high_gain<6>(), make_high_gain_floor<6>(), 0.0, "high_gain n=6");
 }
 
