@@ -55,11 +55,14 @@ endif()
 
 # Warnings, FP contraction off and the language level for stobench's own targets, without touching
 # global flags; the library targets use it privately (BUILD_INTERFACE), so a consumer gets none of it.
+# -fno-math-errno: std::sqrt becomes the sqrtsd instruction alone, without the branch to the C
+# library that sets errno on a negative argument (nothing here reads errno); the value is the same,
+# the square root being correctly rounded either way.
 add_library(stobench_options INTERFACE)
 target_compile_features(stobench_options INTERFACE cxx_std_20)
 target_compile_options(stobench_options INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${STOBENCH_WERROR}>:-Werror>
-                       -ffp-contract=off)
+                       -ffp-contract=off -fno-math-errno)
 target_include_directories(stobench_options INTERFACE ${PROJECT_SOURCE_DIR})
 # Our executables link with lld where it is installed (Debian lld; scripts/install_deps.sh installs
 # it): a test binary under the sanitizers links in 1.0 s of CPU with it and 3.1 s with GNU ld, and

@@ -12,7 +12,7 @@ add_custom_target(stobench_git_commit
 # target compiles with the same definitions and can share one precompiled header.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 set(STOBENCH_BUILD_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
-string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off" STOBENCH_BUILD_FLAGS)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} -ffp-contract=off -fno-math-errno" STOBENCH_BUILD_FLAGS)
 configure_file(build_info.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
 
 add_library(bench_io directory_lock.cc json_document.cc json_reader.cc progress_bar.cc provenance.cc stop_signals.cc ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc

@@ -36,7 +36,7 @@ print(entries[0]["command"] if entries else "")
 PY
 )
   [ -n "$compile" ] || fail "$name: no compile command for observe_log.cc"
-  for flag in -ffp-contract=off -Wpedantic -Wextra -Werror -fsanitize; do
+  for flag in -ffp-contract=off -fno-math-errno -Wpedantic -Wextra -Werror -fsanitize; do
     case " $compile " in *" $flag"*) fail "$name: the consumer's compile line carries stobench's $flag: $compile" ;; esac
   done
   link=$(cat "$dir/CMakeFiles/observe_log.dir/link.txt")
