@@ -56,8 +56,8 @@ endif()
 # Warnings, FP contraction off and the language level for stobench's own targets, without touching
 # global flags; the library targets use it privately (BUILD_INTERFACE), so a consumer gets none of it.
 # -fno-math-errno: std::sqrt becomes the sqrtsd instruction alone, without the branch to the C
-# library that sets errno on a negative argument (nothing here reads errno); the value is the same,
-# the square root being correctly rounded either way.
+# library that sets errno on a negative argument (no errno of a math function is read here); the
+# value is the same, the square root being correctly rounded either way.
 add_library(stobench_options INTERFACE)
 target_compile_features(stobench_options INTERFACE cxx_std_20)
 target_compile_options(stobench_options INTERFACE -Wall -Wextra -Wpedantic

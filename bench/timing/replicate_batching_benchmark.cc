@@ -16,8 +16,8 @@
 // window). `stobench bench-report` gives batched / separate per repetition (no target).
 // Under the portable flags g++ (-fopt-info-vec) vectorizes both loops of EkfFloor<K, PortableSinCos> with
 // 16-byte vectors (two replicates per SSE2 register); the super-twisting floor's loop over the
-// coordinates it does not (it reports control flow in the loop, the call to std::sqrt it keeps
-// for errno), so sto_batched measures the array layout without SIMD.
+// coordinates it does not (the injection's sign, bench/timing/step_floors.h), so sto_batched
+// measures the array layout without SIMD.
 
 #include <benchmark/benchmark.h>
 

@@ -105,9 +105,9 @@ class SuperTwistingExplicitFloor : public SuperTwistingFloorState<N, kWithModel>
     // The increment computed at t_{k-1} takes x̂ to t_k; then (9) at t_k:
     //   x̂1 += δ (x̂2 + λ |e|^{1/2} sign e),  x̂2 += δ (f + α sign e).
     // The model term in a loop of its own, which vectorizes (not unrolled first: at n = 2, once the
-    // step is inlined in a loop over samples, g++ would unroll it and leave it scalar); the square
-    // root keeps the second one scalar (std::sqrt sets errno on a negative argument, a branch the
-    // vectorizer refuses).
+    // step is inlined in a loop over samples, g++ would unroll it and leave it scalar); the sign
+    // keeps the second one scalar (an integer difference of comparisons, which SSE2 cannot convert
+    // from the comparisons' 64-bit masks; the square root is one instruction under -fno-math-errno).
     double z2[N], phi[N];
 #pragma GCC unroll 1
     for (int j = 0; j < N; ++j) {
