@@ -101,14 +101,15 @@ struct Dual {
     return Dual(e, e * x.v);
   }
   friend Dual log(const Dual& x) { return Dual(std::log(x.a), x.v * (1.0 / x.a)); }
-  // The sine of the models' doubles (portable_trig.h), one call for the value and the derivative,
-  // so the EKF's estimates do not depend on the C library either.
+  // The sine of the models' doubles (portable_trig.h, bit for bit), one call for the value and the
+  // derivative, so the EKF's estimates do not depend on the C library either; its scalar entry,
+  // since the RK4 stages wait for each sine in turn.
   friend Dual sin(const Dual& x) {
-    const SinCos sc = portable_sincos(x.a);
+    const SinCos sc = portable_sincos_scalar(x.a);
     return Dual(sc.sin, sc.cos * x.v);
   }
   friend Dual cos(const Dual& x) {
-    const SinCos sc = portable_sincos(x.a);
+    const SinCos sc = portable_sincos_scalar(x.a);
     return Dual(sc.cos, -sc.sin * x.v);
   }
   friend Dual tanh(const Dual& x) {

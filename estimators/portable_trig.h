@@ -122,12 +122,10 @@ struct SinCos {
   double sin, cos;
 };
 
-/// Always inlined, as is everything it calls: a loop over coordinates vectorizes only with the
-/// whole function in its body (g++ keeps it out of line otherwise), and sin and cos of one
-/// argument then share the reduction.
-[[gnu::always_inline]] inline SinCos portable_sincos(double x) {
-  using namespace portable_trig_detail;
-  const Reduced r = reduce(std::fabs(x));
+namespace portable_trig_detail {
+
+/// sin x and cos x from x's reduction r (x = ±(k π/2 + r)).
+[[gnu::always_inline]] inline SinCos sincos_of_reduced(const Reduced& r, double x) {
   const Square sq = square(r.hi);
   const double s = kernel_sin(r.hi, r.lo, sq), c = kernel_cos(r.hi, r.lo, sq);
   // sin(k π/2 + r) = sin r, cos r, −sin r, −cos r and cos(k π/2 + r) = cos r, −sin r, −cos r,
@@ -137,6 +135,31 @@ struct SinCos {
   const std::uint64_t k = r.quadrant, sine_negative = (k >> 1) ^ sign_bit(x);
   return {unit_or_zero(~k, sine_negative) * s - unit_or_zero(k, ~sine_negative) * c,
           unit_or_zero(~k, k >> 1) * c - unit_or_zero(k, k >> 1) * s};
+}
+
+/// Below this |x|, k = 0 whatever the rounding (0.78 · 2/π < 0.49), and reduce gives
+/// hi = |x|, lo = +0, quadrant 0 exactly: t = |x| − 0, c = c_error = 0, hi_error = 0.
+inline constexpr double kNoReductionBelow = 0.78;
+
+}  // namespace portable_trig_detail
+
+/// Always inlined, as is everything it calls: a loop over coordinates vectorizes only with the
+/// whole function in its body (g++ keeps it out of line otherwise), and sin and cos of one
+/// argument then share the reduction.
+[[gnu::always_inline]] inline SinCos portable_sincos(double x) {
+  using namespace portable_trig_detail;
+  return sincos_of_reduced(reduce(std::fabs(x)), x);
+}
+
+/// portable_sincos(x), bit for bit, for a scalar chain of dependent calls (the EKF's RK4 stages on
+/// dual numbers): a branch skips the reduction where it is the identity (|x| < 0.78), which takes
+/// its latency off the chain. Branches stop a loop from vectorizing: loops over coordinates call
+/// portable_sincos.
+[[gnu::always_inline]] inline SinCos portable_sincos_scalar(double x) {
+  using namespace portable_trig_detail;
+  const double magnitude = std::fabs(x);
+  if (magnitude < kNoReductionBelow) return sincos_of_reduced(Reduced{magnitude, 0.0, 0}, x);
+  return sincos_of_reduced(reduce(magnitude), x);
 }
 
 [[gnu::always_inline]] inline double portable_sin(double x) { return portable_sincos(x).sin; }

@@ -23,10 +23,21 @@
 
 namespace stobench {
 
+/// The filters' sine, bit for bit (portable_trig.h): its scalar entry for one coordinate, as the
+/// filter's dual numbers take it, and the branch-free form that a loop over n coordinates vectorizes.
+template <int N>
+[[gnu::always_inline]] inline SinCos floor_sincos(double q) {
+  if constexpr (N == 1) {
+    return portable_sincos_scalar(q);
+  } else {
+    return portable_sincos(q);
+  }
+}
+
 /// n scalar 2-state filters in structure-of-arrays form: one array of n doubles per state and
 /// covariance entry. The coordinates are uncoupled, so every update and then every propagation is
 /// the same math as coordinate by coordinate, in loops over the coordinates that a compiler may
-/// vectorize (portable_sincos, the filter's sine, is branch-free and inlined). The same class
+/// vectorize (portable_sincos, the filter's sine, is branch-free and inlined; floor_sincos). The same class
 /// steps K Monte Carlo replicates of one filter together, one coordinate per replicate
 /// (bench/timing/replicate_batching_benchmark.cc).
 template <int N>
@@ -94,7 +105,7 @@ class EkfFloor {
   };
 
   [[gnu::always_inline]] Stage derivative(double q, double v, const double tq[2], const double tv[2], double u) const {
-    const SinCos sc = portable_sincos(q);
+    const SinCos sc = floor_sincos<N>(q);
     const double g = model_.gravity_torque, c = model_.viscous;
     Stage st;
     st.dq = v;
@@ -244,7 +255,7 @@ class EkfFrictionFloor {
 
   [[gnu::always_inline]] Stage derivative(double q, double v, double c, const double tq[3], const double tv[3],
                                           const double tc[3], double u) const {
-    const SinCos sc = portable_sincos(q);
+    const SinCos sc = floor_sincos<N>(q);
     const double g = model_.gravity_torque, b = model_.viscous;
     const double s = std::tanh(v * inverse_width_), slope = (1.0 - s * s) * inverse_width_;
     Stage st;

@@ -11,6 +11,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "stobench/estimators/dual_number.h"
 #include "stobench/plants/coulomb_viscous_friction.h"
@@ -152,6 +153,35 @@ TEST(PortableTrig, TheModelsGravityAndInertiaTermsUseIt) {
   EXPECT_EQ(arm.gravity_forces(Vec<2>(x, 0.0))[1], g12);
   EXPECT_EQ(arm.coriolis_forces(Vec<2>(0.0, x), Vec<2>(0.0, 1.0))[0],
             -arm.mass2 * arm.length1 * arm.center2 * portable_sin(x) * (2.0 * 0.0 * 1.0 + 1.0 * 1.0));
+}
+
+/// The bits of a double, so that ±0 and NaNs compare as what they are.
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+TEST(PortableTrig, TheScalarEntryIsTheSameFunctionBitForBit) {
+  // portable_sincos_scalar skips the reduction below 0.78: on both sides of that edge, over a
+  // dense grid of the models' angles, at ±0, ±∞, NaN and beyond the exact range, the same bits.
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN(),
+                            1e-300,
+                            std::numbers::pi / 4,
+                            1e7,
+                            -1e12};
+  for (double edge : {0.78, -0.78}) {
+    double x = edge;
+    for (int i = 0; i < 64; ++i) x = std::nextafter(x, 0.0);
+    for (int i = 0; i < 128; ++i, x = std::nextafter(x, 2 * edge)) xs.push_back(x);
+  }
+  constexpr int kPoints = 1 << 16;
+  for (int i = 0; i <= kPoints; ++i) xs.push_back(-4.0 + 8.0 * i / kPoints);
+  for (double x : xs) {
+    const SinCos scalar = portable_sincos_scalar(x), vector = portable_sincos(x);
+    ASSERT_EQ(bits(scalar.sin), bits(vector.sin)) << x;
+    ASSERT_EQ(bits(scalar.cos), bits(vector.cos)) << x;
+  }
 }
 
 TEST(PortableTrig, OnDualNumbersItIsTheSameSineAndTheDerivativeIsTheOtherFunction) {
