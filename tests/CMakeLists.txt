@@ -59,6 +59,7 @@ stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_kn
                   bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc
                   bench/study/scenario_validation_test.cc)
 stobench_add_test(study_runner_test bench/study/study_runner_test.cc bench/study/merged_traces_test.cc
+                  bench/study/replicate_batching_test.cc
                   bench/study/initial_estimate_test.cc
                   bench/study/disturbance_test.cc bench/study/window_metrics_test.cc
                   bench/study/estimator_params_test.cc bench/study/rule_noise_level_test.cc

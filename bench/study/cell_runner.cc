@@ -1,6 +1,7 @@
 #include "bench/study/cell_runner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
 #include "bench/study/recorded_run.h"
+#include "bench/study/replicated_model.h"
 #include "stobench/estimators/parameter_checks.h"
 #include "stobench/estimators/sign.h"
 #include "stobench/plants/nominal_model.h"
@@ -154,6 +156,21 @@ struct GridTruth {
   TruthReference reference;
 };
 
+/// Steps e (reset) over samples, handing store(k, x̂(t_k)) each estimate, and returns the time
+/// the steps took [ns]; a set stop request ends it with RunStopped.
+template <class E, int N, class Store>
+double step_over(E& e, const std::vector<Sample<N>>& samples, Store store, const StopRequest& stop) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  // In blocks, so that the step loop itself carries no check of the stop request.
+  for (std::size_t begin = 0; begin < samples.size(); begin += StopRequest::kSamplesBetweenChecks) {
+    stop.throw_if_requested();
+    const std::size_t end = std::min(samples.size(), begin + StopRequest::kSamplesBetweenChecks);
+    for (std::size_t k = begin; k < end; ++k) store(k, e.step(samples[k]));
+  }
+  return std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+}
+
 /// One estimator stepped over the samples of a true-state run, and its outcome. It depends on the
 /// estimators' model only, not on the plant, so the plants of one model family
 /// (bench/registry/plant_registry.h) share its instantiations.
@@ -162,21 +179,14 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
                                 const TrueStateRun<Model::kDim>& run, CellWorkspace& workspace, CellTrace* trace,
                                 const StopRequest& stop) {
   constexpr int N = Model::kDim;
-  using Clock = std::chrono::steady_clock;
   return std::visit(
       [&](auto& e) {
         const std::vector<Sample<N>>& samples = *run.samples;
         std::vector<Estimate<N>>& estimates = workspace.buffers<TypedBuffers<N>>().estimates;
         estimates.resize(samples.size());
         e.reset(initial_estimate_of<N>(spec, samples.front().y));
-        const auto start = Clock::now();
-        // In blocks, so that the step loop itself carries no check of the stop request.
-        for (std::size_t begin = 0; begin < samples.size(); begin += StopRequest::kSamplesBetweenChecks) {
-          stop.throw_if_requested();
-          const std::size_t end = std::min(samples.size(), begin + StopRequest::kSamplesBetweenChecks);
-          for (std::size_t k = begin; k < end; ++k) estimates[k] = e.step(samples[k]);
-        }
-        const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+        const double ns = step_over(
+            e, samples, [&](std::size_t k, const Estimate<N>& x) { estimates[k] = x; }, stop);
         EstimatorOutcome out = evaluate_estimates<N>(spec, c, *run.reference, *run.truth, estimates, ns, workspace);
         if (trace) add_trace_states<N>(*trace, spec.label + ":", "q_hat", "qdot_hat", estimates);
         out.rejected_measurements = e.rejected_measurements();
@@ -184,6 +194,51 @@ EstimatorOutcome run_on_samples(const EstimatorSpec& spec, const CaseSpec& c, An
         return out;
       },
       estimator);
+}
+
+/// Runs run(), an estimator's steps: one that fails at run time (the implicit scheme's fixed
+/// point, say) stops the study with its message, prefixed by its place in the scenario.
+template <class Run>
+void with_run_time_context(const EstimatorSpec& spec, Run run) {
+  try {
+    run();
+  } catch (const JsonInputError&) {
+    throw;
+  } catch (const std::invalid_argument& error) {
+    throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
+  }
+}
+
+/// Whether the cells of a case share their grid point's truth (TruthCache): the controller sees
+/// the true state and the sampling has no jitter, so the seed drives only the sensor (the input
+/// disturbance is deterministic).
+bool truth_is_the_grid_points(const CaseSpec& c) {
+  return c.feedback == ControllerFeedback::kTrueState && c.sampling.sensor.jitter_fraction == 0.0;
+}
+
+/// The truth of grid point grid_index, simulated by the first of its cells to ask (truth_is_the_grid_points).
+template <class Plant, class Controller>
+std::shared_ptr<const GridTruth<Plant::kDim>> grid_truth_of(const CaseSpec& c, const Plant& plant,
+                                                            const Controller& controller, int grid_index,
+                                                            TruthCache& truth_cache, const StopRequest& stop) {
+  constexpr int N = Plant::kDim;
+  return truth_cache.get<GridTruth<N>>(grid_index, [&] {
+    GridTruth<N> g{simulate_sampled(plant, controller, initial_state<N>(c), c.sampling, stop), {}};
+    truth_reference_of<N>(g.run.samples, g.run.truth, g.reference);
+    return g;
+  });
+}
+
+/// A cell's samples on a shared truth: its own sensor (options, with the cell's seed) applied
+/// measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are the
+/// samples simulate_sampled would give with that seed; store(k, sample k) keeps them.
+template <int N, class Store>
+void measure_on_truth(const SampledRun<N>& truth, const SensorOptions& options, Store store) {
+  Sensor<N> sensor(options);
+  for (std::size_t k = 0; k < truth.samples.size(); ++k) {
+    const Sample<N>& s = truth.samples[k];
+    store(k, Sample<N>{s.t, sensor.measure(truth.sample_instants[k], truth.truth[k].q), s.u});
+  }
 }
 
 template <class Plant, class Controller>
@@ -204,23 +259,12 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
   std::optional<SampledRun<N>> own_run;
   std::shared_ptr<const GridTruth<N>> grid_truth;
   if (c.feedback == ControllerFeedback::kTrueState) {
-    if (truth_cache && sampling.sensor.jitter_fraction == 0.0) {
-      // Without jitter the seed drives only the sensor (the input disturbance is deterministic),
-      // so the truth is the grid point's; this cell's samples are its own sensor applied to it,
-      // measurement by measurement as in the sampling loop (plants/sampled_run.h), so they are
-      // the samples simulate_sampled would give with this seed.
-      grid_truth = truth_cache->get<GridTruth<N>>(grid_index, [&] {
-        GridTruth<N> g{simulate_sampled(plant, controller, x0, sampling, stop), {}};
-        truth_reference_of<N>(g.run.samples, g.run.truth, g.reference);
-        return g;
-      });
+    if (truth_cache && truth_is_the_grid_points(c)) {
+      grid_truth = grid_truth_of(c, plant, controller, grid_index, *truth_cache, stop);
       const SampledRun<N>& grid_run = grid_truth->run;
-      Sensor<N> sensor(sampling.sensor);
       buffers.samples.resize(grid_run.samples.size());
-      for (std::size_t k = 0; k < grid_run.samples.size(); ++k) {
-        const Sample<N>& s = grid_run.samples[k];
-        buffers.samples[k] = {s.t, sensor.measure(grid_run.sample_instants[k], grid_run.truth[k].q), s.u};
-      }
+      measure_on_truth<N>(grid_run, sampling.sensor,
+                          [&](std::size_t k, const Sample<N>& s) { buffers.samples[k] = s; });
       shared = TrueStateRun<N>{&buffers.samples, &grid_run.truth, &grid_truth->reference};
     } else {
       own_run = simulate_sampled(plant, controller, x0, sampling, stop);
@@ -235,9 +279,7 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
   for (const EstimatorSpec& spec : c.estimators) {
     AnyEstimator<Model> estimator =
         make_estimator(spec.name, spec.params, model_of(plant, spec), sampling.delta, spec.path);
-    // An estimator that fails at run time (the implicit scheme's fixed point, say) stops the
-    // study with its message, prefixed by its place in the scenario.
-    try {
+    with_run_time_context(spec, [&] {
       if (shared) {
         cell.estimators.push_back(run_on_samples(spec, c, estimator, *shared, workspace, trace, stop));
       } else {
@@ -261,14 +303,160 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
             },
             estimator));
       }
-      cell.estimators.back().params = estimator_params(estimator);
-    } catch (const JsonInputError&) {
-      throw;
-    } catch (const std::invalid_argument& error) {
-      throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
-    }
+    });
+    cell.estimators.back().params = estimator_params(estimator);
   }
   return cell;
+}
+
+/// A worker's buffers for a block of K replicates of a one-coordinate plant: sample k of every
+/// lane (replicate) in one Sample<K>, and each lane's estimates, stored as they come (one pass).
+template <int K>
+struct ReplicateBlock {
+  std::vector<Sample<K>> samples;
+  std::array<std::vector<Estimate<1>>, K> estimates;
+};
+
+/// Whether the lanes of an estimator on a ReplicatedModel compute what it computes on each
+/// replicate alone: every estimator treats decoupled coordinates independently, except the
+/// implicit super-twisting scheme (and Levant's differentiator on it), whose fixed-point
+/// iteration stops when every coordinate has converged, so one lane's iterations depend on the
+/// others'.
+template <class E>
+bool steps_lanes_independently(const E& e) {
+  if constexpr (requires { e.discretization(); }) {
+    return e.discretization() != Discretization::kImplicit;
+  } else if constexpr (requires { e.super_twisting(); }) {
+    return steps_lanes_independently(e.super_twisting());
+  } else {
+    return true;
+  }
+}
+
+/// An estimator's JSON parameters for one coordinate as those of a ReplicatedModel's K: a vector
+/// parameter of one coordinate (an array of one number) becomes that number, which the factory
+/// applies to every coordinate (bench/registry/estimator_set.h); the rest is unchanged.
+nlohmann::json one_value_per_replicate(const nlohmann::json& params) {
+  nlohmann::json out = params;
+  for (auto& [key, value] : out.items()) {
+    if (value.is_array() && value.size() == 1) value = nlohmann::json(value[0]);
+  }
+  return out;
+}
+
+/// The estimator of spec on a ReplicatedModel<Model, K> stepped over the block's lanes, and the
+/// outcome of each of the first `lanes` (the others repeat the last replicate and are dropped),
+/// appended to cells[r].
+template <NominalModel Model, int K>
+void run_lanes(const EstimatorSpec& spec, const CaseSpec& c, const Model& model, const GridTruth<1>& truth,
+               ReplicateBlock<K>& block, int lanes, CellWorkspace& workspace, const StopRequest& stop,
+               std::vector<CellResult>& cells) {
+  AnyEstimator<ReplicatedModel<Model, K>> batch = make_estimator(
+      spec.name, one_value_per_replicate(spec.params), ReplicatedModel<Model, K>(model), c.sampling.delta, spec.path);
+  std::visit(
+      [&](auto& e) {
+        const std::vector<Sample<K>>& samples = block.samples;
+        Estimate<K> x0;
+        for (int r = 0; r < K; ++r) {
+          const Estimate<1> lane_x0 = initial_estimate_of<1>(spec, Vec<1>(samples.front().y[r]));
+          x0.q[r] = lane_x0.q[0];
+          x0.qdot[r] = lane_x0.qdot[0];
+        }
+        e.reset(x0);
+        for (int r = 0; r < lanes; ++r) block.estimates[r].resize(samples.size());
+        const double ns = step_over(
+            e, samples,
+            [&](std::size_t k, const Estimate<K>& x) {
+              for (int r = 0; r < lanes; ++r) {
+                block.estimates[r][k].q[0] = x.q[r];
+                block.estimates[r][k].qdot[0] = x.qdot[r];
+              }
+            },
+            stop);
+        for (int r = 0; r < lanes; ++r) {
+          EstimatorOutcome out =
+              evaluate_estimates<1>(spec, c, truth.reference, truth.run.truth, block.estimates[r], ns / K, workspace);
+          // Both are 0 in every lane: a block is stepped together only when the screen accepts
+          // all its samples, and never with the implicit scheme.
+          out.rejected_measurements = e.rejected_measurements();
+          out.implicit_fallbacks = implicit_fallbacks_of(e);
+          out.lanes = K;
+          cells[static_cast<std::size_t>(r)].estimators.push_back(std::move(out));
+        }
+      },
+      batch);
+}
+
+/// run_replicates for a plant and controller: the block path where it applies, else each cell alone.
+template <class Plant, class Controller>
+std::vector<CellResult> run_replicates_typed(const CaseSpec& c, const Plant& plant, const Controller& controller,
+                                             int grid_index, std::span<const ReplicateSeed> replicates,
+                                             TruthCache* truth_cache, CellWorkspace& workspace,
+                                             const StopRequest& stop) {
+  constexpr int N = Plant::kDim;
+  constexpr int K = kReplicateLanes;
+  const int lanes = static_cast<int>(replicates.size());
+  const auto one_by_one = [&] {
+    std::vector<CellResult> cells;
+    for (const ReplicateSeed& r : replicates) {
+      cells.push_back(run_typed(c, plant, controller, grid_index, r.seed, truth_cache, workspace, nullptr, stop));
+    }
+    return cells;
+  };
+  if constexpr (N != 1) {
+    return one_by_one();
+  } else {
+    if (lanes < 2 || lanes > K || !truth_cache || !replicates_step_together(c)) return one_by_one();
+    using Model = PlantNominalModel<ModelPlantOf<Plant>>;
+    const std::shared_ptr<const GridTruth<1>> truth =
+        grid_truth_of(c, plant, controller, grid_index, *truth_cache, stop);
+    const std::size_t n = truth->run.samples.size();
+    ReplicateBlock<K>& block = workspace.buffers<ReplicateBlock<K>>();
+    block.samples.resize(n);
+    bool every_sample_accepted = true;
+    for (int r = 0; r < K; ++r) {
+      if (r < lanes) {
+        SensorOptions sensor = c.sampling.sensor;
+        sensor.seed = replicates[static_cast<std::size_t>(r)].seed;
+        MeasurementScreen screen;
+        measure_on_truth<1>(truth->run, sensor, [&](std::size_t k, const Sample<1>& s) {
+          block.samples[k].t = s.t;
+          block.samples[k].y[r] = s.y[0];
+          block.samples[k].u[r] = s.u[0];
+          every_sample_accepted = screen.accepts(s.y) && every_sample_accepted;
+        });
+      } else {
+        for (Sample<K>& s : block.samples) {
+          s.y[r] = s.y[lanes - 1];
+          s.u[r] = s.u[lanes - 1];
+        }
+      }
+    }
+    std::vector<CellResult> cells(static_cast<std::size_t>(lanes));
+    for (const EstimatorSpec& spec : c.estimators) {
+      const Model model = model_of(plant, spec);
+      AnyEstimator<Model> estimator = make_estimator(spec.name, spec.params, model, c.sampling.delta, spec.path);
+      with_run_time_context(spec, [&] {
+        if (every_sample_accepted &&
+            std::visit([](const auto& e) { return steps_lanes_independently(e); }, estimator)) {
+          run_lanes<Model, K>(spec, c, model, *truth, block, lanes, workspace, stop, cells);
+          return;
+        }
+        std::vector<Sample<1>>& samples = workspace.buffers<TypedBuffers<1>>().samples;
+        samples.resize(n);
+        for (int r = 0; r < lanes; ++r) {
+          for (std::size_t k = 0; k < n; ++k)
+            samples[k] = {block.samples[k].t, Vec<1>(block.samples[k].y[r]), Vec<1>(block.samples[k].u[r])};
+          const TrueStateRun<1> run{&samples, &truth->run.truth, &truth->reference};
+          cells[static_cast<std::size_t>(r)].estimators.push_back(
+              run_on_samples(spec, c, estimator, run, workspace, nullptr, stop));
+        }
+      });
+      const nlohmann::json params = estimator_params(estimator);
+      for (CellResult& cell : cells) cell.estimators.back().params = params;
+    }
+    return cells;
+  }
 }
 
 }  // namespace
@@ -318,7 +506,7 @@ RecordedEstimates run_recorded_typed(const CaseSpec& c, const EstimatorSpec& spe
   std::vector<Estimate<N>> estimates(n);
   std::vector<Vec<N>> unknown;
   double elapsed_ns = 0.0;
-  try {
+  with_run_time_context(spec, [&] {
     std::visit(
         [&](auto& e) {
           using E = std::decay_t<decltype(e)>;
@@ -341,11 +529,7 @@ RecordedEstimates run_recorded_typed(const CaseSpec& c, const EstimatorSpec& spe
           out.rejected_measurements = e.rejected_measurements();
         },
         estimator);
-  } catch (const JsonInputError&) {
-    throw;
-  } catch (const std::invalid_argument& error) {
-    throw JsonInputError(spec.path, "(" + spec.name + ", at run time) " + error.what());
-  }
+  });
   out.ns_per_step = elapsed_ns / static_cast<double>(n);
   out.q_hat.assign(N, std::vector<double>(n));
   out.qdot_hat.assign(N, std::vector<double>(n));
@@ -381,6 +565,24 @@ RecordedEstimates run_on_recorded(const CaseSpec& c, const EstimatorSpec& spec, 
     using Model = PlantNominalModel<ModelPlantOf<std::decay_t<decltype(plant)>>>;
     return run_recorded_typed<Model>(c, spec, model_of(plant, spec), samples);
   });
+}
+
+bool replicates_step_together(const CaseSpec& c) { return c.q0.size() == 1 && truth_is_the_grid_points(c); }
+
+std::vector<CellResult> run_replicates(const CaseSpec& spec, int grid_index, std::span<const ReplicateSeed> replicates,
+                                       TruthCache* truth_cache, CellWorkspace* workspace, const StopRequest& stop) {
+  CellWorkspace local;
+  CellWorkspace& w = workspace ? *workspace : local;
+  std::vector<CellResult> cells = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
+    return run_replicates_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index,
+                                replicates, truth_cache, w, stop);
+  });
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    cells[i].grid_index = grid_index;
+    cells[i].replicate = replicates[i].replicate;
+    cells[i].seed = replicates[i].seed;
+  }
+  return cells;
 }
 
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed, TruthCache* truth_cache,

@@ -43,6 +43,10 @@ struct EstimatorOutcome {
   /// tables say "diverged".
   bool diverged = false;
   double ns_per_step = 0.0;  ///< measured wall-clock cost; not reproducible, kept out of the rows
+  /// The lanes of the estimator this one ran in: kReplicateLanes when it stepped with other
+  /// replicates (run_replicates; ns_per_step is then the cost per lane), 1 when it ran alone. A fact
+  /// of the run, not of the results: kept out of the files.
+  int lanes = 1;
 };
 
 struct CellResult {
@@ -69,6 +73,32 @@ struct CellTrace {
 CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::uint64_t seed,
                     TruthCache* truth_cache = nullptr, CellWorkspace* workspace = nullptr, CellTrace* trace = nullptr,
                     const StopRequest& stop = {});
+
+/// The most replicates run_replicates steps together (the lanes of ReplicatedModel,
+/// bench/study/replicated_model.h).
+inline constexpr int kReplicateLanes = 8;
+
+/// A replicate of a grid point and its seed.
+struct ReplicateSeed {
+  int replicate = 0;
+  std::uint64_t seed = 0;
+};
+
+/// Whether run_replicates steps the replicates of a case together: a one-coordinate plant whose
+/// truth the replicates share (the controller fed the true state, no sampling jitter, so the seed
+/// drives only the sensor).
+bool replicates_step_together(const CaseSpec& c);
+
+/// The cells of grid point grid_index for the given replicates, the same as run_cell gives them
+/// one by one, bit for bit (tests/bench/study/replicate_batching_test.cc). Up to kReplicateLanes
+/// replicates of a one-coordinate plant whose truth they share (truth_cache given, the controller
+/// fed the true state, no sampling jitter) are stepped together, one lane each: each estimator
+/// once on a ReplicatedModel, where its lanes are independent and the sensor accepted every
+/// sample of the block (replicates_step_together, truth_cache given); otherwise each cell runs
+/// alone. No traces: a traced cell runs with run_cell.
+std::vector<CellResult> run_replicates(const CaseSpec& spec, int grid_index, std::span<const ReplicateSeed> replicates,
+                                       TruthCache* truth_cache, CellWorkspace* workspace = nullptr,
+                                       const StopRequest& stop = {});
 
 /// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
 /// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.

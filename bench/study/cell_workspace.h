@@ -12,6 +12,7 @@
 
 #include <any>
 #include <cstddef>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -66,15 +67,19 @@ class CellWorkspace {
  public:
   template <class T>
   T& buffers() {
-    if (T* existing = std::any_cast<T>(&typed_)) return *existing;
-    typed_ = T{};
-    return *std::any_cast<T>(&typed_);
+    for (std::any& b : typed_) {
+      if (T* existing = std::any_cast<T>(&b)) return *existing;
+    }
+    return *std::any_cast<T>(&typed_.emplace_back(T{}));
   }
 
   std::vector<double> e1, e2;  ///< an estimator's error signals
 
  private:
-  std::any typed_;  ///< per plant dimension N (a study has one plant type)
+  /// One per type asked for: the buffers of a plant dimension N, and of a block of replicates
+  /// (bench/study/cell_runner.cc); a study has one plant type, so a few at most. A deque, so that
+  /// adding one leaves the references to the others valid.
+  std::deque<std::any> typed_;
 };
 
 }  // namespace stobench

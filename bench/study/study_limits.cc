@@ -19,6 +19,8 @@ namespace {
 constexpr double kBytesPerSampleBase = 36;
 constexpr double kBytesPerSamplePerCoordinate = 78;
 constexpr double kSecondsPerTruthStep = 0.29e-6;
+constexpr double kReplicateBlockBytesPerSample =
+    sizeof(Sample<kReplicateLanes>) + kReplicateLanes * sizeof(Estimate<1>);
 
 std::string number(double x) {
   char text[32];
@@ -68,10 +70,16 @@ void check_cell_count(long grid_points, long seeds, const std::string& root) {
   }
 }
 
-void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int threads) {
+void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int threads, int replicates_per_task) {
   CellCost largest;
   for (const CaseSpec& c : cases) {
-    const CellCost cost = estimate_cell_cost(c);
+    CellCost cost = estimate_cell_cost(c);
+    // Replicates stepped together keep every lane's samples (kReplicateLanes of them, the block
+    // padded) and each replicate's estimates (run_replicates, bench/study/cell_runner.cc).
+    if (replicates_per_task > 1 && replicates_step_together(c)) {
+      cost.bytes += cost.samples *
+                    static_cast<double>(sizeof(Sample<kReplicateLanes>) + replicates_per_task * sizeof(Estimate<1>));
+    }
     if (cost.bytes > largest.bytes) largest = cost;
   }
   const double needed = largest.bytes * threads;

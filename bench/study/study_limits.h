@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench/study/case_spec.h"
+#include "bench/study/cell_runner.h"
 #include "bench/study/scenario.h"
 #include "stobench/plants/truth_simulator.h"
 
@@ -34,8 +35,9 @@ void check_cell_cost(const CaseSpec& c, const std::string& root);
 /// Refuses a study of more than kMaxCells cells (a JsonInputError at root's "seeds").
 void check_cell_count(long grid_points, long seeds, const std::string& root);
 
-/// Refuses to run `threads` cells at once when their estimated memory exceeds the machine's
+/// Refuses to run `threads` tasks at once, each of up to replicates_per_task replicates of a grid
+/// point (bench/study/study_runner.cc), when their estimated memory exceeds the machine's
 /// (std::invalid_argument with the numbers and what to change).
-void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int threads);
+void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int threads, int replicates_per_task);
 
 }  // namespace stobench

@@ -126,10 +126,10 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
   claim_study_dir(dir, s);
   const std::string started = utc_now();
 
-  struct Task {
+  struct Cell {
     int grid, replicate;
   };
-  std::vector<Task> tasks;
+  std::vector<Cell> pending;
   StudyOutcome outcome;
   outcome.study_dir = dir.string();
   const long total = static_cast<long>(s.grid.size()) * s.seed_count;
@@ -141,22 +141,38 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
     on_disk[static_cast<std::size_t>(c.cell.grid_index) * s.seed_count + c.cell.replicate] = !untraced;
   }
   for (long i = options.shard.index; i < total; i += options.shard.count) {
-    const Task t{static_cast<int>(i / s.seed_count), static_cast<int>(i % s.seed_count)};
     ++outcome.cells_in_shard;
     if (on_disk[static_cast<std::size_t>(i)]) {
       ++outcome.cells_resumed;
     } else {
-      tasks.push_back(t);
+      pending.push_back({static_cast<int>(i / s.seed_count), static_cast<int>(i % s.seed_count)});
     }
   }
+
   std::vector<CaseSpec> cases;
   for (const GridPoint& p : s.grid) cases.push_back(parse_case(p.scenario, s.name + ": $"));
-
   const int threads =
       std::max(1, std::min<int>(options.threads > 0 ? options.threads : std::thread::hardware_concurrency(),
-                                static_cast<int>(std::max<std::size_t>(tasks.size(), 1))));
-  check_memory(s, cases, threads);
-  ProgressBar progress(s.name, static_cast<long>(tasks.size()), options.progress);
+                                static_cast<int>(std::max<std::size_t>(pending.size(), 1))));
+  // A task is up to replicates_per_task untraced replicates of one grid point whose replicates
+  // step together (replicates_step_together), fewer when that would leave a thread without work;
+  // any other cell is a task of its own, written as soon as it is done.
+  const std::size_t cells_per_thread = (pending.size() + threads - 1) / threads;
+  const std::size_t per_task =
+      std::clamp<std::size_t>(cells_per_thread, 1, static_cast<std::size_t>(std::max(1, options.replicates_per_task)));
+  const auto alone = [&](const Cell& c) {
+    return s.traces.contains({c.grid, c.replicate}) || !replicates_step_together(cases[c.grid]);
+  };
+  std::vector<std::vector<Cell>> tasks;
+  for (const Cell& c : pending) {
+    if (alone(c) || tasks.empty() || alone(tasks.back().front()) || tasks.back().size() >= per_task ||
+        tasks.back().front().grid != c.grid) {
+      tasks.emplace_back();
+    }
+    tasks.back().push_back(c);
+  }
+  check_memory(s, cases, threads, static_cast<int>(per_task));
+  ProgressBar progress(s.name, static_cast<long>(pending.size()), options.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<long> finished{0};
   std::atomic<bool> failed{false};
@@ -171,19 +187,32 @@ StudyOutcome run_study(const Scenario& s, const StudyOptions& options) {
       if (failed.load() || (options.stop && options.stop->load())) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= tasks.size()) return;
-      const Task t = tasks[i];
+      const std::vector<Cell>& task = tasks[i];
+      const int grid = task.front().grid;
       try {
-        CellTrace trace;
-        trace.stride = s.traces.stride;
-        const bool traced = s.traces.contains({t.grid, t.replicate});
-        CellResult cell = run_cell(cases[t.grid], t.grid, t.replicate, replicate_seed(s.base_seed, t.replicate),
-                                   &truth_cache, &workspace, traced ? &trace : nullptr, StopRequest(options.stop));
-        cell.fingerprint = s.fingerprint;
-        // The trace first: a cell on disk has its trace, unless it was traced only after it ran.
-        if (traced) write_trace(dir, s, cell, trace);
-        write_file_atomically(cell_file(dir.string(), t.grid, t.replicate), to_json(cell).dump() + "\n");
-        ++finished;
-        progress.advance();
+        const auto save = [&](CellResult& cell) {
+          cell.fingerprint = s.fingerprint;
+          write_file_atomically(cell_file(dir.string(), grid, cell.replicate), to_json(cell).dump() + "\n");
+          ++finished;
+          progress.advance();
+        };
+        const int first = task.front().replicate;
+        if (s.traces.contains({grid, first})) {
+          CellTrace trace;
+          trace.stride = s.traces.stride;
+          CellResult cell = run_cell(cases[grid], grid, first, replicate_seed(s.base_seed, first), &truth_cache,
+                                     &workspace, &trace, StopRequest(options.stop));
+          // The trace first: a cell on disk has its trace, unless it was traced only after it ran.
+          write_trace(dir, s, cell, trace);
+          save(cell);
+          continue;
+        }
+        std::vector<ReplicateSeed> replicates;
+        for (const Cell& c : task) replicates.push_back({c.replicate, replicate_seed(s.base_seed, c.replicate)});
+        for (CellResult& cell :
+             run_replicates(cases[grid], grid, replicates, &truth_cache, &workspace, StopRequest(options.stop))) {
+          save(cell);
+        }
       } catch (const RunStopped&) {
         return;  // the cell in progress is dropped; the finished ones are on disk
       } catch (...) {

@@ -39,6 +39,9 @@ struct StudyOptions {
   int threads = 0;  ///< 0: every hardware thread
   Shard shard{};
   ProgressStyle progress = ProgressStyle::kNone;  ///< how the cells done show on standard error
+  /// At most this many replicates of a grid point run together (run_replicates, bench/study/cell_runner.h),
+  /// fewer when there are few cells per thread; 1 runs every cell alone. The results are the same.
+  int replicates_per_task = kReplicateLanes;
   const std::atomic<bool>* stop =
       nullptr;  ///< set (e.g. by SIGINT): the running cells stop within StopRequest::kSamplesBetweenChecks samples and
                 ///< are dropped, the finished ones kept

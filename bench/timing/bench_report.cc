@@ -131,6 +131,11 @@ std::vector<RatioTarget> ratio_targets() {
                      {},
                      1.0,
                      1.3});
+  targets.push_back({"study, replicates stepped together (run_replicates) / one by one, truth shared",
+                     "Study/monte_carlo_replicates_together",
+                     {"Study/monte_carlo_replicates_one_by_one"},
+                     1.0,
+                     kNaN});
   // Monte Carlo replicates stepped together in structure-of-arrays form against one after another
   // (bench/timing/replicate_batching_benchmark.cc): measured, with no target.
   const std::string batching = "ReplicateBatching/";
