@@ -66,12 +66,13 @@ class Sensor {
   Vec<N> measure(double t, const Vec<N>& q) {
     Vec<N> y;
     for (int j = 0; j < N; ++j) y[j] = options_.quantization.quantize(q[j] + options_.noise.sample(t, j, rng_));
-    // A ring of d + 1 slots: the slot written now is read again d samples later.
-    const std::size_t slots = delay_line_.size();
-    delay_line_[static_cast<std::size_t>(count_) % slots] = y;
-    const long oldest = count_ < static_cast<long>(slots) - 1 ? 0 : count_ - static_cast<long>(slots) + 1;
-    ++count_;
-    Vec<N> received = delay_line_[static_cast<std::size_t>(oldest) % slots];
+    // A ring of d + 1 slots: the slot written now is read again d samples later, when it is the
+    // slot after the one written then; until then the loop gets y_0, in slot 0. The slots advance
+    // by a comparison, not a division.
+    delay_line_[next_slot_] = y;
+    next_slot_ = next_slot_ + 1 == delay_line_.size() ? 0 : next_slot_ + 1;
+    if (measured_ < delay_line_.size()) ++measured_;
+    Vec<N> received = delay_line_[measured_ < delay_line_.size() ? 0 : next_slot_];
     if (options_.faults.enabled()) {
       for (int j = 0; j < N; ++j) received[j] = options_.faults.corrupt(received[j], fault_rng_);
     }
@@ -85,7 +86,8 @@ class Sensor {
   Rng rng_;
   Rng fault_rng_;  ///< the faults' own stream, seeded with the complement of the seed
   std::vector<Vec<N>> delay_line_;
-  long count_ = 0;
+  std::size_t next_slot_ = 0;  ///< the slot the next measurement is written to
+  std::size_t measured_ = 0;   ///< the measurements so far, counted up to the d + 1 slots
 };
 
 }  // namespace stobench

@@ -87,10 +87,12 @@ TEST(Quantization, ExactAtCountBoundariesAndTruncatingBetween) {
 }
 
 TEST(Sensor, DelayReturnsTheMeasurementOfDSamplesAgo) {
-  Sensor<1> sensor({.delay_samples = 3});
-  for (int k = 0; k < 20; ++k) {
-    const Vec<1> y = sensor.measure(k, Vec<1>(10.0 + k));
-    EXPECT_EQ(y[0], 10.0 + std::max(0, k - 3)) << k;
+  for (int d : {0, 1, 3}) {  // the ring of d + 1 slots goes round several times
+    Sensor<1> sensor({.delay_samples = d});
+    for (int k = 0; k < 20; ++k) {
+      const Vec<1> y = sensor.measure(k, Vec<1>(10.0 + k));
+      EXPECT_EQ(y[0], 10.0 + std::max(0, k - d)) << "d = " << d << ", k = " << k;
+    }
   }
 }
 
