@@ -53,7 +53,8 @@ endfunction()
 stobench_add_test(gain_design_test estimators/gain_design_test.cc)
 stobench_add_test(super_twisting_observer_test estimators/super_twisting_observer_test.cc)
 stobench_add_test(truth_simulator_test plants/truth_simulator_test.cc estimators/portable_trig_test.cc)
-stobench_add_test(error_metrics_test bench/metrics/error_metrics_test.cc bench/metrics/truth_reference_test.cc)
+stobench_add_test(error_metrics_test bench/metrics/error_metrics_test.cc bench/metrics/truth_reference_test.cc
+                  bench/metrics/estimate_metrics_test.cc)
 stobench_add_test(paper_example_test bench/experiments/paper_example_test.cc bench/experiments/study_traces_test.cc)
 stobench_add_test(scenario_test bench/study/scenario_test.cc bench/study/rule_knowledge_test.cc
                   bench/study/input_catalogue_test.cc bench/study/categorical_sweep_test.cc

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bench/metrics/total_variation.h"
 #include "identification/zero_phase_filter.h"
 #include "stobench/estimators/parameter_checks.h"
 

@@ -27,13 +27,11 @@ double divergence_limit(const std::vector<Estimate<N>>& truth) {
   return kDivergenceFactor * scale;
 }
 
-/// Whether the estimates left the limit, divergence_limit of their truth (computed once per truth).
+/// Whether the estimate x̂(t_k) of one sample is within the limit, divergence_limit of its truth
+/// (computed once per truth): NaN fails the comparison, ±Inf exceeds the limit.
 template <int N>
-bool estimate_diverged(double limit, const std::vector<Estimate<N>>& estimates) {
-  // NaN fails the comparison, ±Inf exceeds the limit.
-  return !std::all_of(estimates.begin(), estimates.end(), [limit](const Estimate<N>& x) {
-    return (x.q.array().abs() <= limit).all() && (x.qdot.array().abs() <= limit).all();
-  });
+bool within_divergence_limit(double limit, const Estimate<N>& x) {
+  return (x.q.array().abs() <= limit).all() && (x.qdot.array().abs() <= limit).all();
 }
 
 }  // namespace stobench

@@ -2,6 +2,7 @@
 // Metrics of one estimation-error signal |e(t_k)| (for n > 1, the largest coordinate's |e_j|,
 // the infinity norm of Theorem 2).
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -20,8 +21,12 @@ struct ErrorMetrics {
 /// t and abs_error are the sample times and |e(t_k)|, of equal, non-zero length; band > 0.
 /// A signal counts as converged only if it then stays in the band for at least min_dwell seconds
 /// to the end of the run, so that a last-moment dip into the band is not called convergence.
+/// One pass over the signal (error_metrics_accumulator.h).
 ErrorMetrics compute_error_metrics(std::span<const double> t, std::span<const double> abs_error, double band,
                                    double min_dwell = 0.0);
+
+/// Throws std::invalid_argument unless there are samples, one error value per sample time.
+void require_error_signal(std::span<const double> t, std::size_t error_values);
 
 /// RMS and max of |e| over the samples with t0 <= t <= t1: defined whether or not the error converges.
 struct WindowErrors {

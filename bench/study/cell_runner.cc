@@ -11,6 +11,7 @@
 
 #include "bench/io/json_reader.h"
 #include "bench/io/trace_csv.h"
+#include "bench/metrics/estimate_metrics.h"
 #include "bench/metrics/truth_reference.h"
 #include "bench/registry/estimator_set.h"
 #include "bench/registry/plant_registry.h"
@@ -44,50 +45,50 @@ EstimatorOutcome diverged_outcome(const EstimatorSpec& spec, const CaseSpec& c, 
   return out;
 }
 
-/// The total variation ratio of total_variation_ratio, on signals read by index (no copies).
-template <class Truth, class Estimated>
-double total_variation_ratio_of(std::size_t size, Truth truth, Estimated estimate, std::size_t from) {
-  double tv_truth = 0.0, tv_estimate = 0.0;
-  for (std::size_t k = from + 1; k < size; ++k) {
-    tv_truth += std::abs(truth(k) - truth(k - 1));
-    tv_estimate += std::abs(estimate(k) - estimate(k - 1));
+/// Sets out's window metrics (the maxima from CaseSpec::accuracy_window_start, the errors over
+/// CaseSpec::window) when the case asks for them, from the errors e1, e2 at the sample times t.
+void set_window_metrics(const CaseSpec& c, std::span<const double> t, std::span<const double> e1,
+                        std::span<const double> e2, EstimatorOutcome& out) {
+  if (c.accuracy_window_start) {
+    out.max_position_error_in_window = max_error_from(t, e1, *c.accuracy_window_start);
+    out.max_velocity_error_in_window = max_error_from(t, e2, *c.accuracy_window_start);
   }
-  if (tv_truth == 0.0) return tv_estimate == 0.0 ? 1.0 : std::numeric_limits<double>::infinity();
-  return tv_estimate / tv_truth;
+  if (c.window) {
+    out.position_in_window = window_errors(t, e1, c.window->first, c.window->second);
+    out.velocity_in_window = window_errors(t, e2, c.window->first, c.window->second);
+  }
 }
 
 /// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
-/// times (the metrics of every cell; diverged when the estimate left every scale); reference is
-/// what the metrics take from the truth (shared by the estimators of a true-state cell);
-/// elapsed_ns is the time its steps took.
+/// times (the metrics of every cell, estimate_metrics.h; diverged when the estimate left every
+/// scale); reference is what the metrics take from the truth (shared by the estimators of a
+/// true-state cell); elapsed_ns is the time its steps took. The window metrics, when the case asks
+/// for them, take the error signals from workspace.
 template <int N>
 EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const TruthReference& reference,
                                     const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
                                     double elapsed_ns, CellWorkspace& workspace) {
   const std::size_t n = truth.size();
-  if (estimate_diverged(reference.divergence_limit, estimates)) return diverged_outcome(spec, c, n, elapsed_ns);
-  const std::vector<double>& t = reference.t;
-  std::vector<double>& e1 = workspace.e1;
-  std::vector<double>& e2 = workspace.e2;
-  e1.resize(n);
-  e2.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    e1[k] = (truth[k].q - estimates[k].q).cwiseAbs().maxCoeff();
-    e2[k] = (truth[k].qdot - estimates[k].qdot).cwiseAbs().maxCoeff();
-  }
+  const EstimateMetrics metrics =
+      estimate_metrics<N>(reference, truth, estimates,
+                          {.position = c.position_band, .velocity = c.velocity_band, .min_dwell = c.min_dwell});
+  if (metrics.diverged) return diverged_outcome(spec, c, n, elapsed_ns);
   EstimatorOutcome out;
   out.label = spec.label;
-  set_error_metrics(c, t, e1, e2, out);
-  std::size_t from = 0;
-  if (out.velocity.convergence_time) {
-    from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *out.velocity.convergence_time) - t.begin());
+  out.position = metrics.position;
+  out.velocity = metrics.velocity;
+  out.chattering = metrics.chattering;
+  if (c.accuracy_window_start || c.window) {
+    std::vector<double>& e1 = workspace.e1;
+    std::vector<double>& e2 = workspace.e2;
+    e1.resize(n);
+    e2.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      e1[k] = position_error(truth[k], estimates[k]);
+      e2[k] = velocity_error(truth[k], estimates[k]);
+    }
+    set_window_metrics(c, reference.t, e1, e2, out);
   }
-  double ratio_sum = 0.0;
-  for (int j = 0; j < N; ++j) {
-    ratio_sum += total_variation_ratio_of(
-        n, [&](std::size_t k) { return truth[k].qdot[j]; }, [&](std::size_t k) { return estimates[k].qdot[j]; }, from);
-  }
-  out.chattering = ratio_sum / N;
   out.steps = static_cast<long>(n);
   out.ns_per_step = elapsed_ns / static_cast<double>(n);
   return out;
@@ -277,19 +278,7 @@ void set_error_metrics(const CaseSpec& c, std::span<const double> t, std::span<c
                        std::span<const double> e2, EstimatorOutcome& out) {
   out.position = compute_error_metrics(t, e1, c.position_band, c.min_dwell);
   out.velocity = compute_error_metrics(t, e2, c.velocity_band, c.min_dwell);
-  if (c.accuracy_window_start) {
-    out.max_position_error_in_window = max_error_from(t, e1, *c.accuracy_window_start);
-    out.max_velocity_error_in_window = max_error_from(t, e2, *c.accuracy_window_start);
-  }
-  if (c.window) {
-    out.position_in_window = window_errors(t, e1, c.window->first, c.window->second);
-    out.velocity_in_window = window_errors(t, e2, c.window->first, c.window->second);
-  }
-}
-
-double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from) {
-  return total_variation_ratio_of(
-      truth.size(), [&](std::size_t k) { return truth[k]; }, [&](std::size_t k) { return estimate[k]; }, from);
+  set_window_metrics(c, t, e1, e2, out);
 }
 
 namespace {

@@ -75,7 +75,4 @@ CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::ui
 void set_error_metrics(const CaseSpec& spec, std::span<const double> t, std::span<const double> e1,
                        std::span<const double> e2, EstimatorOutcome& out);
 
-/// The chattering measure of EstimatorOutcome on one coordinate's signals, from index `from`.
-double total_variation_ratio(const std::vector<double>& truth, const std::vector<double>& estimate, std::size_t from);
-
 }  // namespace stobench

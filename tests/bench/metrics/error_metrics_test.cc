@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/bench/metrics/multi_pass_metrics.h"
+
 namespace stobench {
 namespace {
 
@@ -63,6 +65,22 @@ TEST(ErrorMetrics, NaNCountsAsOutsideTheBand) {
   const ErrorMetrics m = compute_error_metrics(t, e, 1.0);
   ASSERT_TRUE(m.convergence_time.has_value());
   EXPECT_EQ(*m.convergence_time, 3.0);
+}
+
+TEST(ErrorMetrics, OnePassIsTheMultiPassFormBitForBit) {
+  // A decaying oscillation that leaves and enters the band many times, with a NaN in its transient,
+  // for dwell times that the converged part meets and does not meet; then the same signal never
+  // inside the band and inside from the first sample on.
+  const std::vector<double> t = times(3000, 1e-3);
+  std::vector<double> e(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) e[k] = std::abs(std::exp(-2.0 * t[k]) * std::cos(35.0 * t[k] + 0.3));
+  e[400] = NAN;
+  for (double band : {0.02, 1e-9, 2.0}) {
+    for (double dwell : {0.0, 0.5, 1.5}) {
+      testing::expect_same_metrics(testing::multi_pass_error_metrics(t, e, band, dwell),
+                                   compute_error_metrics(t, e, band, dwell));
+    }
+  }
 }
 
 TEST(ErrorMetrics, WindowErrorsOfARampAreItsClosedForm) {

@@ -37,21 +37,28 @@ TEST(TruthReference, ReusedForAShorterRunHoldsOnlyItsSamples) {
   EXPECT_EQ(reference.divergence_limit, kDivergenceFactor);
 }
 
-TEST(TruthReference, AnEstimateDivergesJustBeyondTheLimitOrWhenNotFinite) {
+TEST(TruthReference, HoldsTheVelocityVariationOfTheWholeRun) {
+  TruthReference reference;
+  compute_truth_reference<2>([](std::size_t k) { return 1.0 * k; }, truth_of(5), reference);
+  // q̇_0 = −1, −1, −1, −1, 3: one step of 4; q̇_1 is constant.
+  EXPECT_EQ(reference.velocity_variation, (std::vector<double>{4.0, 0.0}));
+}
+
+TEST(TruthReference, AnEstimateIsWithinTheLimitUpToItAndWhenFinite) {
   TruthReference reference;
   compute_truth_reference<2>([](std::size_t k) { return 1.0 * k; }, truth_of(4), reference);
   const double limit = reference.divergence_limit;
-  std::vector<Estimate<2>> estimates = truth_of(4);
-  EXPECT_FALSE(estimate_diverged(limit, estimates));
-  estimates[2].qdot[1] = -limit;  // on the limit: not diverged
-  EXPECT_FALSE(estimate_diverged(limit, estimates));
-  estimates[2].qdot[1] = -std::nextafter(limit, 2 * limit);
-  EXPECT_TRUE(estimate_diverged(limit, estimates));
-  estimates[2].qdot[1] = 0.0;
-  estimates[3].q[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(estimate_diverged(limit, estimates));
-  estimates[3].q[0] = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(estimate_diverged(limit, estimates));
+  Estimate<2> x = truth_of(4)[2];
+  EXPECT_TRUE(within_divergence_limit(limit, x));
+  x.qdot[1] = -limit;  // on the limit: within
+  EXPECT_TRUE(within_divergence_limit(limit, x));
+  x.qdot[1] = -std::nextafter(limit, 2 * limit);
+  EXPECT_FALSE(within_divergence_limit(limit, x));
+  x.qdot[1] = 0.0;
+  x.q[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(within_divergence_limit(limit, x));
+  x.q[0] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(within_divergence_limit(limit, x));
 }
 
 }  // namespace
