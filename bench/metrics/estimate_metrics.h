@@ -56,47 +56,73 @@ double velocity_error(const Estimate<N>& truth, const Estimate<N>& estimate) {
   return (truth.qdot - estimate.qdot).cwiseAbs().maxCoeff();
 }
 
+/// The one pass, fed sample by sample (k = 0, 1, ... in order), so that a caller stepping an
+/// estimator can hand it each estimate as it comes and keep none (bench/study/cell_runner.cc, the
+/// replicates stepped together).
+template <int N>
+class EstimateMetricsPass {
+ public:
+  explicit EstimateMetricsPass(const ErrorBands& bands)
+      : bands_(bands), position_(bands.position), velocity_(bands.velocity) {}
+
+  /// Adds sample k: the truth and the estimate at t_k; limit is the truth's divergence limit.
+  void add(const Estimate<N>& truth, const Estimate<N>& estimate, double limit) {
+    within_limit_ &= within_divergence_limit(limit, estimate);
+    position_.add(position_error(truth, estimate));
+    velocity_.add(velocity_error(truth, estimate));
+    if (samples_++ > 0) {
+      const bool since = samples_ - 1 > velocity_.first_inside();
+      for (int j = 0; j < N; ++j) {
+        const double truth_step = std::abs(truth.qdot[j] - previous_truth_[j]);
+        const double estimate_step = std::abs(estimate.qdot[j] - previous_estimate_[j]);
+        estimate_variation_[j] += estimate_step;
+        truth_variation_since_[j] = since ? truth_variation_since_[j] + truth_step : 0.0;
+        estimate_variation_since_[j] = since ? estimate_variation_since_[j] + estimate_step : 0.0;
+      }
+    }
+    for (int j = 0; j < N; ++j) {
+      previous_truth_[j] = truth.qdot[j];
+      previous_estimate_[j] = estimate.qdot[j];
+    }
+  }
+
+  /// The metrics of the samples added, with reference the TruthReference of their truth.
+  EstimateMetrics metrics(const TruthReference& reference) const {
+    EstimateMetrics m;
+    m.diverged = !within_limit_;
+    if (m.diverged) return m;
+    m.position = position_.metrics(reference.t, bands_.min_dwell);
+    m.velocity = velocity_.metrics(reference.t, bands_.min_dwell);
+    const bool converged = m.velocity.convergence_time.has_value();
+    double ratio_sum = 0.0;
+    for (int j = 0; j < N; ++j) {
+      ratio_sum += converged ? variation_ratio(truth_variation_since_[j], estimate_variation_since_[j])
+                             : variation_ratio(reference.velocity_variation[j], estimate_variation_[j]);
+    }
+    m.chattering = ratio_sum / N;
+    return m;
+  }
+
+ private:
+  ErrorBands bands_;
+  ErrorMetricsAccumulator position_, velocity_;
+  bool within_limit_ = true;
+  std::size_t samples_ = 0;
+  std::array<double, N> previous_truth_{};            // q̇_j at the previous sample
+  std::array<double, N> previous_estimate_{};         // q̂̇_j at the previous sample
+  std::array<double, N> estimate_variation_{};        // of q̂̇_j from sample 0
+  std::array<double, N> truth_variation_since_{};     // of q̇_j from the velocity's first sample inside so far
+  std::array<double, N> estimate_variation_since_{};  // of q̂̇_j from there
+};
+
 /// The metrics of the estimates against the truth (one of each per sample of reference.t),
 /// with reference the TruthReference of that truth.
 template <int N>
 EstimateMetrics estimate_metrics(const TruthReference& reference, const std::vector<Estimate<N>>& truth,
                                  const std::vector<Estimate<N>>& estimates, const ErrorBands& bands) {
-  const std::size_t n = truth.size();
-  ErrorMetricsAccumulator position(bands.position), velocity(bands.velocity);
-  bool within_limit = true;
-  std::array<double, N> estimate_variation{};        // of q̂̇_j from sample 0
-  std::array<double, N> truth_variation_since{};     // of q̇_j from the velocity's first sample inside so far
-  std::array<double, N> estimate_variation_since{};  // of q̂̇_j from there
-  const auto add_errors = [&](std::size_t k) {
-    within_limit &= within_divergence_limit(reference.divergence_limit, estimates[k]);
-    position.add(position_error(truth[k], estimates[k]));
-    velocity.add(velocity_error(truth[k], estimates[k]));
-  };
-  if (n > 0) add_errors(0);
-  for (std::size_t k = 1; k < n; ++k) {
-    add_errors(k);
-    const bool since = k > velocity.first_inside();
-    for (int j = 0; j < N; ++j) {
-      const double truth_step = std::abs(truth[k].qdot[j] - truth[k - 1].qdot[j]);
-      const double estimate_step = std::abs(estimates[k].qdot[j] - estimates[k - 1].qdot[j]);
-      estimate_variation[j] += estimate_step;
-      truth_variation_since[j] = since ? truth_variation_since[j] + truth_step : 0.0;
-      estimate_variation_since[j] = since ? estimate_variation_since[j] + estimate_step : 0.0;
-    }
-  }
-  EstimateMetrics m;
-  m.diverged = !within_limit;
-  if (m.diverged) return m;
-  m.position = position.metrics(reference.t, bands.min_dwell);
-  m.velocity = velocity.metrics(reference.t, bands.min_dwell);
-  const bool converged = m.velocity.convergence_time.has_value();
-  double ratio_sum = 0.0;
-  for (int j = 0; j < N; ++j) {
-    ratio_sum += converged ? variation_ratio(truth_variation_since[j], estimate_variation_since[j])
-                           : variation_ratio(reference.velocity_variation[j], estimate_variation[j]);
-  }
-  m.chattering = ratio_sum / N;
-  return m;
+  EstimateMetricsPass<N> pass(bands);
+  for (std::size_t k = 0; k < truth.size(); ++k) pass.add(truth[k], estimates[k], reference.divergence_limit);
+  return pass.metrics(reference);
 }
 
 }  // namespace stobench

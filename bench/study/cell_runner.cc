@@ -61,39 +61,53 @@ void set_window_metrics(const CaseSpec& c, std::span<const double> t, std::span<
   }
 }
 
-/// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
-/// times (the metrics of every cell, estimate_metrics.h; diverged when the estimate left every
-/// scale); reference is what the metrics take from the truth (shared by the estimators of a
-/// true-state cell); elapsed_ns is the time its steps took. The window metrics, when the case asks
-/// for them, take the error signals from workspace.
-template <int N>
-EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const TruthReference& reference,
-                                    const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
-                                    double elapsed_ns, CellWorkspace& workspace) {
-  const std::size_t n = truth.size();
-  const EstimateMetrics metrics =
-      estimate_metrics<N>(reference, truth, estimates,
-                          {.position = c.position_band, .velocity = c.velocity_band, .min_dwell = c.min_dwell});
+/// Whether the case asks for the window metrics (CaseSpec::accuracy_window_start, CaseSpec::window),
+/// which take the error signals whole.
+bool has_window_metrics(const CaseSpec& c) { return c.accuracy_window_start || c.window; }
+
+ErrorBands bands_of(const CaseSpec& c) {
+  return {.position = c.position_band, .velocity = c.velocity_band, .min_dwell = c.min_dwell};
+}
+
+/// The outcome of one estimator from the metrics of its n estimates (estimate_metrics.h;
+/// diverged when the estimate left every scale) and, when the case asks for window metrics, its
+/// error signals e1, e2; elapsed_ns is the time its steps took.
+EstimatorOutcome outcome_of(const EstimatorSpec& spec, const CaseSpec& c, const TruthReference& reference,
+                            const EstimateMetrics& metrics, std::span<const double> e1, std::span<const double> e2,
+                            std::size_t n, double elapsed_ns) {
   if (metrics.diverged) return diverged_outcome(spec, c, n, elapsed_ns);
   EstimatorOutcome out;
   out.label = spec.label;
   out.position = metrics.position;
   out.velocity = metrics.velocity;
   out.chattering = metrics.chattering;
-  if (c.accuracy_window_start || c.window) {
-    std::vector<double>& e1 = workspace.e1;
-    std::vector<double>& e2 = workspace.e2;
+  if (has_window_metrics(c)) set_window_metrics(c, reference.t, e1, e2, out);
+  out.steps = static_cast<long>(n);
+  out.ns_per_step = elapsed_ns / static_cast<double>(n);
+  return out;
+}
+
+/// The outcome of one estimator from its estimates x̂(t_k) against the truth x(t_k) at the samples'
+/// times (outcome_of); reference is what the metrics take from the truth (shared by the
+/// estimators of a true-state cell). The window metrics, when the case asks for them, take the
+/// error signals from workspace.
+template <int N>
+EstimatorOutcome evaluate_estimates(const EstimatorSpec& spec, const CaseSpec& c, const TruthReference& reference,
+                                    const std::vector<Estimate<N>>& truth, const std::vector<Estimate<N>>& estimates,
+                                    double elapsed_ns, CellWorkspace& workspace) {
+  const std::size_t n = truth.size();
+  std::vector<double>& e1 = workspace.e1;
+  std::vector<double>& e2 = workspace.e2;
+  if (has_window_metrics(c)) {
     e1.resize(n);
     e2.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       e1[k] = position_error(truth[k], estimates[k]);
       e2[k] = velocity_error(truth[k], estimates[k]);
     }
-    set_window_metrics(c, reference.t, e1, e2, out);
   }
-  out.steps = static_cast<long>(n);
-  out.ns_per_step = elapsed_ns / static_cast<double>(n);
-  return out;
+  return outcome_of(spec, c, reference, estimate_metrics<N>(reference, truth, estimates, bands_of(c)), e1, e2, n,
+                    elapsed_ns);
 }
 
 /// Appends value(k) for every stride-th k < n to trace as column name, in a vector sized once.
@@ -311,11 +325,12 @@ CellResult run_typed(const CaseSpec& c, const Plant& plant, const Controller& co
 }
 
 /// A worker's buffers for a block of K replicates of a one-coordinate plant: sample k of every
-/// lane (replicate) in one Sample<K>, and each lane's estimates, stored as they come (one pass).
+/// lane (replicate) in one Sample<K>, and each lane's error signals when the case asks for window
+/// metrics (its other metrics are taken as the estimates come, EstimateMetricsPass).
 template <int K>
 struct ReplicateBlock {
   std::vector<Sample<K>> samples;
-  std::array<std::vector<Estimate<1>>, K> estimates;
+  std::array<std::vector<double>, K> e1, e2;
 };
 
 /// Whether the lanes of an estimator on a ReplicatedModel compute what it computes on each
@@ -364,19 +379,36 @@ void run_lanes(const EstimatorSpec& spec, const CaseSpec& c, const Model& model,
           x0.qdot[r] = lane_x0.qdot[0];
         }
         e.reset(x0);
-        for (int r = 0; r < lanes; ++r) block.estimates[r].resize(samples.size());
+        const std::size_t n = samples.size();
+        const std::vector<Estimate<1>>& x = truth.run.truth;
+        const double limit = truth.reference.divergence_limit;
+        const bool windows = has_window_metrics(c);
+        std::vector<EstimateMetricsPass<1>> passes(static_cast<std::size_t>(lanes),
+                                                   EstimateMetricsPass<1>(bands_of(c)));
+        if (windows) {
+          for (int r = 0; r < lanes; ++r) {
+            block.e1[r].resize(n);
+            block.e2[r].resize(n);
+          }
+        }
+        // Each lane's metrics from its estimate as it comes: no lane's estimates are kept.
         const double ns = step_over(
             e, samples,
-            [&](std::size_t k, const Estimate<K>& x) {
+            [&](std::size_t k, const Estimate<K>& xhat) {
               for (int r = 0; r < lanes; ++r) {
-                block.estimates[r][k].q[0] = x.q[r];
-                block.estimates[r][k].qdot[0] = x.qdot[r];
+                const Estimate<1> lane{Vec<1>(xhat.q[r]), Vec<1>(xhat.qdot[r])};
+                passes[static_cast<std::size_t>(r)].add(x[k], lane, limit);
+                if (windows) {
+                  block.e1[r][k] = position_error(x[k], lane);
+                  block.e2[r][k] = velocity_error(x[k], lane);
+                }
               }
             },
             stop);
         for (int r = 0; r < lanes; ++r) {
           EstimatorOutcome out =
-              evaluate_estimates<1>(spec, c, truth.reference, truth.run.truth, block.estimates[r], ns / K, workspace);
+              outcome_of(spec, c, truth.reference, passes[static_cast<std::size_t>(r)].metrics(truth.reference),
+                         block.e1[r], block.e2[r], n, ns / K);
           // Both are 0 in every lane: a block is stepped together only when the screen accepts
           // all its samples, and never with the implicit scheme.
           out.rejected_measurements = e.rejected_measurements();

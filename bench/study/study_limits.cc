@@ -75,10 +75,12 @@ void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int thr
   for (const CaseSpec& c : cases) {
     CellCost cost = estimate_cell_cost(c);
     // Replicates stepped together keep every lane's samples (kReplicateLanes of them, the block
-    // padded) and each replicate's estimates (run_replicates, bench/study/cell_runner.cc).
+    // padded) and, for window metrics, each replicate's error signals (run_replicates,
+    // bench/study/cell_runner.cc).
     if (replicates_per_task > 1 && replicates_step_together(c)) {
-      cost.bytes += cost.samples *
-                    static_cast<double>(sizeof(Sample<kReplicateLanes>) + replicates_per_task * sizeof(Estimate<1>));
+      const bool windows = c.accuracy_window_start || c.window;
+      cost.bytes += cost.samples * static_cast<double>(sizeof(Sample<kReplicateLanes>) +
+                                                       (windows ? replicates_per_task * 2 * sizeof(double) : 0));
     }
     if (cost.bytes > largest.bytes) largest = cost;
   }
