@@ -420,7 +420,8 @@ void run_lanes(const EstimatorSpec& spec, const CaseSpec& c, const Model& model,
       batch);
 }
 
-/// run_replicates for a plant and controller: the block path where it applies, else each cell alone.
+/// run_replicates for a plant and controller and at most kReplicateLanes replicates: the block
+/// path where it applies, else each cell alone.
 template <class Plant, class Controller>
 std::vector<CellResult> run_replicates_typed(const CaseSpec& c, const Plant& plant, const Controller& controller,
                                              int grid_index, std::span<const ReplicateSeed> replicates,
@@ -594,14 +595,20 @@ std::vector<CellResult> run_replicates(const CaseSpec& spec, int grid_index, std
                                        TruthCache* truth_cache, CellWorkspace* workspace, const StopRequest& stop) {
   CellWorkspace local;
   CellWorkspace& w = workspace ? *workspace : local;
-  std::vector<CellResult> cells = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
-    return run_replicates_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant), grid_index,
-                                replicates, truth_cache, w, stop);
-  });
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    cells[i].grid_index = grid_index;
-    cells[i].replicate = replicates[i].replicate;
-    cells[i].seed = replicates[i].seed;
+  std::vector<CellResult> cells;
+  for (std::size_t begin = 0; begin < replicates.size(); begin += kReplicateLanes) {
+    const std::span<const ReplicateSeed> block =
+        replicates.subspan(begin, std::min<std::size_t>(kReplicateLanes, replicates.size() - begin));
+    std::vector<CellResult> done = visit_plant(spec.plant, spec.plant_path, [&](const auto& plant) {
+      return run_replicates_typed(spec, plant, make_controller(spec.controller, spec.controller_path, plant),
+                                  grid_index, block, truth_cache, w, stop);
+    });
+    for (std::size_t i = 0; i < done.size(); ++i) {
+      done[i].grid_index = grid_index;
+      done[i].replicate = block[i].replicate;
+      done[i].seed = block[i].seed;
+      cells.push_back(std::move(done[i]));
+    }
   }
   return cells;
 }

@@ -76,7 +76,7 @@ CellResult run_cell(const CaseSpec& spec, int grid_index, int replicate, std::ui
 
 /// The most replicates run_replicates steps together (the lanes of ReplicatedModel,
 /// bench/study/replicated_model.h).
-inline constexpr int kReplicateLanes = 8;
+inline constexpr int kReplicateLanes = 4;
 
 /// A replicate of a grid point and its seed.
 struct ReplicateSeed {
@@ -90,9 +90,10 @@ struct ReplicateSeed {
 bool replicates_step_together(const CaseSpec& c);
 
 /// The cells of grid point grid_index for the given replicates, the same as run_cell gives them
-/// one by one, bit for bit (tests/bench/study/replicate_batching_test.cc). Up to kReplicateLanes
-/// replicates of a one-coordinate plant whose truth they share (truth_cache given, the controller
-/// fed the true state, no sampling jitter) are stepped together, one lane each: each estimator
+/// one by one, bit for bit (tests/bench/study/replicate_batching_test.cc). In blocks of up to
+/// kReplicateLanes, the replicates of a one-coordinate plant whose truth they share (truth_cache
+/// given, the controller fed the true state, no sampling jitter) are stepped together, one lane
+/// each: each estimator
 /// once on a ReplicatedModel, where its lanes are independent and the sensor accepted every
 /// sample of the block (replicates_step_together, truth_cache given); otherwise each cell runs
 /// alone. No traces: a traced cell runs with run_cell.

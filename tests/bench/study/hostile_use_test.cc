@@ -409,13 +409,13 @@ TEST_F(HostileUse, ATruthSubstepTooSmallIsRefusedWithItsNumbers) {
 
 TEST_F(HostileUse, ACellTooLargeForTheMachineIsRefusedBeforeItStarts) {
   // 9.9e8 samples passed the 1e9-sample cap and needed about 113 GB (114 B per sample, measured),
-  // and its two replicates stepped together 144 B more: their block's samples (the time and 8
+  // and its two replicates stepped together 80 B more: their block's samples (the time and 4
   // lanes of y and u, as aligned).
   nlohmann::json study = tiny_study("huge_cell");
   study["sampling"] = {{"delta", 1e-9}, {"duration", 0.99}, {"truth_max_substep", 1e-9}};
   const std::string path = write("huge_cell.json", study.dump());
   const testing::CommandResult r = testing::run_command(run_line(path) + " --threads 1");
-  expect_refused(r, {"huge_cell: a cell of 9.9e+08 samples needs about 255 GB (258 B per sample), 1 at once 255 GB, "
+  expect_refused(r, {"huge_cell: a cell of 9.9e+08 samples needs about 192 GB (194 B per sample), 1 at once 192 GB, "
                      "more than this machine's"});
   EXPECT_FALSE(fs::exists(dir_ / "out" / "huge_cell" / "cells"));
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -72,15 +73,17 @@ std::vector<ReplicateSeed> replicates_of(const Scenario& s, int first, int count
   return replicates;
 }
 
-/// Every lane of every estimator, for a full block, a block padded with copies of its last
-/// replicate, and a pair, against the cell alone; the implicit schemes (whose fixed-point
-/// iteration couples the lanes) run alone, every other estimator in the lanes.
+/// Every lane of every estimator, for a full block, a block and a padded one (its lanes past the
+/// replicates repeat the last), a pair, and a block and a single replicate (which runs alone),
+/// against the cell alone; the implicit schemes (whose fixed-point iteration couples the lanes) run
+/// alone, every other estimator in the lanes.
 TEST(ReplicateBatching, EveryLaneIsItsCellRunAloneBitForBit) {
   const Scenario s = parse_scenario(every_estimator_study("lanes"), "inline");
   const CaseSpec c = parse_case(s.grid[0].scenario, "inline");
   TruthCache cache(1);
   CellWorkspace workspace;
-  for (const auto& [first, count] : {std::pair{0, kReplicateLanes}, std::pair{3, 5}, std::pair{9, 2}}) {
+  constexpr int K = kReplicateLanes;
+  for (const auto& [first, count] : {std::pair{0, K}, std::pair{2, K + 2}, std::pair{9, 2}, std::pair{1, K + 1}}) {
     const std::vector<ReplicateSeed> replicates = replicates_of(s, first, count);
     const std::vector<CellResult> cells = run_replicates(c, 0, replicates, &cache, &workspace);
     ASSERT_EQ(cells.size(), replicates.size());
@@ -89,10 +92,11 @@ TEST(ReplicateBatching, EveryLaneIsItsCellRunAloneBitForBit) {
       EXPECT_EQ(cells[i].replicate, replicates[i].replicate);
       EXPECT_EQ(cells[i].seed, replicates[i].seed);
       EXPECT_EQ(metrics_of(cells[i]), metrics_of(alone)) << "replicate " << replicates[i].replicate;
+      const int block = std::min<int>(K, count - static_cast<int>(i) / K * K);
       for (const EstimatorOutcome& e : cells[i].estimators) {
         const bool implicit =
             e.label.find("implicit") != std::string::npos && e.label.find("semi") == std::string::npos;
-        EXPECT_EQ(e.lanes, implicit ? 1 : kReplicateLanes) << e.label;
+        EXPECT_EQ(e.lanes, implicit || block == 1 ? 1 : K) << e.label << ", replicate " << replicates[i].replicate;
       }
     }
   }
