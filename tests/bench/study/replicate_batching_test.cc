@@ -3,7 +3,6 @@
 // batching is a speed-up, never a change of a number.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -15,11 +14,10 @@
 #include "bench/study/result_table.h"
 #include "bench/study/scenario.h"
 #include "bench/study/study_runner.h"
+#include "tests/bench/study/study_test_files.h"
 
 namespace stobench {
 namespace {
-// Its own namespace: the test target is a unity build, and other files define helpers of these names.
-namespace replicate_batching {
 
 namespace fs = std::filesystem;
 
@@ -60,12 +58,9 @@ nlohmann::json every_estimator_study(const std::string& name) {
   return j;
 }
 
-/// A cell's metrics and parameters, without the measured cost per step (a timing).
-std::string metrics_of(const CellResult& cell) {
-  nlohmann::json estimators = to_json(cell).at("estimators");
-  for (nlohmann::json& e : estimators) e.erase("ns_per_step");
-  return estimators.dump();
-}
+using testing::fresh_dir;
+using testing::metrics_of;
+using testing::rows_of;
 
 std::vector<ReplicateSeed> replicates_of(const Scenario& s, int first, int count) {
   std::vector<ReplicateSeed> replicates;
@@ -132,14 +127,6 @@ TEST(ReplicateBatching, BlocksWithRejectedSamplesOrTheirOwnTruthRunEachCellAlone
   }
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("stobench_batching_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string rows_of(const StudyOutcome& o) { return load_table(o.table_path).at("rows").dump(); }
-
 /// The study's table is the same whether its cells run alone or in blocks, on one thread or two,
 /// in one run or two shards (whose blocks hold every other replicate).
 TEST(ReplicateBatching, TheStudyTableIsTheSameWithAndWithoutBlocks) {
@@ -148,7 +135,7 @@ TEST(ReplicateBatching, TheStudyTableIsTheSameWithAndWithoutBlocks) {
   const Scenario s = parse_scenario(j, "inline");
   const auto run = [&](const std::string& name, int threads, int per_task, Shard shard = {}) {
     StudyOptions o;
-    o.out_dir = fresh_dir(name).string();
+    o.out_dir = fresh_dir("batching_" + name).string();
     o.threads = threads;
     o.replicates_per_task = per_task;
     o.shard = shard;
@@ -157,16 +144,15 @@ TEST(ReplicateBatching, TheStudyTableIsTheSameWithAndWithoutBlocks) {
   const StudyOutcome alone = run("alone", 1, 1), blocks = run("blocks", 1, kReplicateLanes),
                      two = run("two", 2, kReplicateLanes);
   ASSERT_FALSE(alone.table_path.empty());
-  EXPECT_EQ(rows_of(blocks), rows_of(alone));
-  EXPECT_EQ(rows_of(two), rows_of(alone));
+  EXPECT_EQ(rows_of(blocks.table_path), rows_of(alone.table_path));
+  EXPECT_EQ(rows_of(two.table_path), rows_of(alone.table_path));
   const StudyOutcome first = run("shard0", 1, kReplicateLanes, {0, 2}),
                      second = run("shard1", 1, kReplicateLanes, {1, 2});
   const std::string merged = (fs::path(alone.study_dir) / "merged.json").string();
   merge_studies({first.study_dir, second.study_dir}, merged);
-  EXPECT_EQ(load_table(merged).at("rows").dump(), rows_of(alone));
+  EXPECT_EQ(rows_of(merged), rows_of(alone.table_path));
   for (const StudyOutcome& o : {alone, blocks, two, first, second}) fs::remove_all(fs::path(o.study_dir).parent_path());
 }
 
-}  // namespace replicate_batching
 }  // namespace
 }  // namespace stobench

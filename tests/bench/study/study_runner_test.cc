@@ -17,6 +17,7 @@
 #include "bench/study/cell_files.h"
 #include "bench/study/cell_runner.h"
 #include "bench/study/result_table.h"
+#include "tests/bench/study/study_test_files.h"
 #include "tests/support/run_command.h"
 
 namespace stobench {
@@ -41,13 +42,9 @@ nlohmann::json small_study(const std::string& name, int seeds = 4) {
   return j;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("stobench_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string rows_of(const std::string& table_path) { return load_table(table_path).at("rows").dump(); }
+using testing::fresh_dir;
+using testing::metrics_of;
+using testing::rows_of;
 
 StudyOutcome run(const Scenario& s, const fs::path& out, int threads, Shard shard = {}) {
   StudyOptions o;
@@ -175,13 +172,6 @@ TEST(ResultTable, RowsListTheCellsPerSeedValuesOfTheMainMetrics) {
         << e.what();
   }
   fs::remove_all(dir);
-}
-
-/// A cell's metrics, without the measured cost per step (a timing, different on every run).
-std::string metrics_of(const CellResult& cell) {
-  nlohmann::json estimators = to_json(cell).at("estimators");
-  for (nlohmann::json& e : estimators) e.erase("ns_per_step");
-  return estimators.dump();
 }
 
 TEST(RunCell, NoisyReplicatesDifferAndTheSameSeedRepeatsExactly) {
