@@ -365,8 +365,7 @@ nlohmann::json one_value_per_replicate(const nlohmann::json& params) {
 /// appended to cells[r].
 template <NominalModel Model, int K>
 void run_lanes(const EstimatorSpec& spec, const CaseSpec& c, const Model& model, const GridTruth<1>& truth,
-               ReplicateBlock<K>& block, int lanes, CellWorkspace& workspace, const StopRequest& stop,
-               std::vector<CellResult>& cells) {
+               ReplicateBlock<K>& block, int lanes, const StopRequest& stop, std::vector<CellResult>& cells) {
   AnyEstimator<ReplicatedModel<Model, K>> batch = make_estimator(
       spec.name, one_value_per_replicate(spec.params), ReplicatedModel<Model, K>(model), c.sampling.delta, spec.path);
   std::visit(
@@ -473,7 +472,7 @@ std::vector<CellResult> run_replicates_typed(const CaseSpec& c, const Plant& pla
       with_run_time_context(spec, [&] {
         if (every_sample_accepted &&
             std::visit([](const auto& e) { return steps_lanes_independently(e); }, estimator)) {
-          run_lanes<Model, K>(spec, c, model, *truth, block, lanes, workspace, stop, cells);
+          run_lanes<Model, K>(spec, c, model, *truth, block, lanes, stop, cells);
           return;
         }
         std::vector<Sample<1>>& samples = workspace.buffers<TypedBuffers<1>>().samples;

@@ -19,8 +19,6 @@ namespace {
 constexpr double kBytesPerSampleBase = 36;
 constexpr double kBytesPerSamplePerCoordinate = 78;
 constexpr double kSecondsPerTruthStep = 0.29e-6;
-constexpr double kReplicateBlockBytesPerSample =
-    sizeof(Sample<kReplicateLanes>) + kReplicateLanes * sizeof(Estimate<1>);
 
 std::string number(double x) {
   char text[32];
