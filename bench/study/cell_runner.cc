@@ -61,10 +61,6 @@ void set_window_metrics(const CaseSpec& c, std::span<const double> t, std::span<
   }
 }
 
-/// Whether the case asks for the window metrics (CaseSpec::accuracy_window_start, CaseSpec::window),
-/// which take the error signals whole.
-bool has_window_metrics(const CaseSpec& c) { return c.accuracy_window_start || c.window; }
-
 ErrorBands bands_of(const CaseSpec& c) {
   return {.position = c.position_band, .velocity = c.velocity_band, .min_dwell = c.min_dwell};
 }
@@ -81,7 +77,7 @@ EstimatorOutcome outcome_of(const EstimatorSpec& spec, const CaseSpec& c, const 
   out.position = metrics.position;
   out.velocity = metrics.velocity;
   out.chattering = metrics.chattering;
-  if (has_window_metrics(c)) set_window_metrics(c, reference.t, e1, e2, out);
+  set_window_metrics(c, reference.t, e1, e2, out);
   out.steps = static_cast<long>(n);
   out.ns_per_step = elapsed_ns / static_cast<double>(n);
   return out;
@@ -354,7 +350,7 @@ bool steps_lanes_independently(const E& e) {
 /// applies to every coordinate (bench/registry/estimator_set.h); the rest is unchanged.
 nlohmann::json one_value_per_replicate(const nlohmann::json& params) {
   nlohmann::json out = params;
-  for (auto& [key, value] : out.items()) {
+  for (nlohmann::json& value : out) {
     if (value.is_array() && value.size() == 1) value = nlohmann::json(value[0]);
   }
   return out;
@@ -439,7 +435,7 @@ std::vector<CellResult> run_replicates_typed(const CaseSpec& c, const Plant& pla
   if constexpr (N != 1) {
     return one_by_one();
   } else {
-    if (lanes < 2 || lanes > K || !truth_cache || !replicates_step_together(c)) return one_by_one();
+    if (lanes < 2 || !truth_cache || !replicates_step_together(c)) return one_by_one();
     using Model = PlantNominalModel<ModelPlantOf<Plant>>;
     const std::shared_ptr<const GridTruth<1>> truth =
         grid_truth_of(c, plant, controller, grid_index, *truth_cache, stop);
@@ -587,6 +583,8 @@ RecordedEstimates run_on_recorded(const CaseSpec& c, const EstimatorSpec& spec, 
     return run_recorded_typed<Model>(c, spec, model_of(plant, spec), samples);
   });
 }
+
+bool has_window_metrics(const CaseSpec& c) { return c.accuracy_window_start || c.window; }
 
 bool replicates_step_together(const CaseSpec& c) { return c.q0.size() == 1 && truth_is_the_grid_points(c); }
 

@@ -90,16 +90,18 @@ struct ReplicateSeed {
 bool replicates_step_together(const CaseSpec& c);
 
 /// The cells of grid point grid_index for the given replicates, the same as run_cell gives them
-/// one by one, bit for bit (tests/bench/study/replicate_batching_test.cc). In blocks of up to
-/// kReplicateLanes, the replicates of a one-coordinate plant whose truth they share (truth_cache
-/// given, the controller fed the true state, no sampling jitter) are stepped together, one lane
-/// each: each estimator
-/// once on a ReplicatedModel, where its lanes are independent and the sensor accepted every
-/// sample of the block (replicates_step_together, truth_cache given); otherwise each cell runs
-/// alone. No traces: a traced cell runs with run_cell.
+/// one by one, bit for bit (tests/bench/study/replicate_batching_test.cc). Where the replicates
+/// step together (replicates_step_together, truth_cache given), they run in blocks of up to
+/// kReplicateLanes, one lane each: each estimator once on a ReplicatedModel, where its lanes are
+/// independent and the sensor accepted every sample of the block. Otherwise each cell runs alone.
+/// No traces: a traced cell runs with run_cell.
 std::vector<CellResult> run_replicates(const CaseSpec& spec, int grid_index, std::span<const ReplicateSeed> replicates,
                                        TruthCache* truth_cache, CellWorkspace* workspace = nullptr,
                                        const StopRequest& stop = {});
+
+/// Whether the case asks for the window metrics (CaseSpec::accuracy_window_start, CaseSpec::window),
+/// which take a cell's error signals whole.
+bool has_window_metrics(const CaseSpec& c);
 
 /// Sets out's position and velocity metrics (and its window maxima when the case asks for them) from the
 /// errors e1, e2 at the sample times t, with the case's bands and dwell: the metrics of every cell.

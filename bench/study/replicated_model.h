@@ -34,8 +34,6 @@ requires(Model::kDim == 1 && K >= 1) class ReplicatedModel {
   decltype(auto) terms() const requires requires(const Model& m) { m.terms(); }
   { return model_.terms(); }
 
-  const Model& replicated() const { return model_; }
-
  private:
   Model model_;
 };

@@ -76,9 +76,9 @@ void check_memory(const Scenario& s, const std::vector<CaseSpec>& cases, int thr
     // padded) and, for window metrics, each replicate's error signals (run_replicates,
     // bench/study/cell_runner.cc).
     if (replicates_per_task > 1 && replicates_step_together(c)) {
-      const bool windows = c.accuracy_window_start || c.window;
-      cost.bytes += cost.samples * static_cast<double>(sizeof(Sample<kReplicateLanes>) +
-                                                       (windows ? replicates_per_task * 2 * sizeof(double) : 0));
+      cost.bytes +=
+          cost.samples * static_cast<double>(sizeof(Sample<kReplicateLanes>) +
+                                             (has_window_metrics(c) ? replicates_per_task * 2 * sizeof(double) : 0));
     }
     if (cost.bytes > largest.bytes) largest = cost;
   }
